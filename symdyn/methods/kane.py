@@ -30,15 +30,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 
+import symengine as se
 import sympy as sp
 from sympy.core.function import AppliedUndef
 from sympy.physics.mechanics import (KanesMethod, Point, ReferenceFrame, RigidBody,
                                      dynamicsymbols, inertia)
 
 from ..errors import SymdynError
-from ..model import (Dynamics, christoffel_from_bias, friction_vector, joint_symbols,
-                     motor_inertia_matrix)
-from ..program import substitute
+from ..bridge import to_symengine, to_sympy
+from ..model import Dynamics, friction_vector, joint_symbols, motor_inertia_matrix
 from ..spec import RobotSpec
 
 __all__ = ["derive", "build_system", "KaneSystem"]
@@ -61,6 +61,9 @@ class KaneSystem:
         Weights at the centres of mass.
     q, u : tuple of sympy.Function
         Generalized coordinates q_i(t) and speeds u_i(t).
+    definitions : tuple of (sympy.Dummy, sympy.Expr)
+        With ``compact=True``, the named kinematic quantities in the order they
+        were formed (each refers to q(t), u(t) and earlier names only); empty otherwise.
     """
 
     base: ReferenceFrame
@@ -71,9 +74,42 @@ class KaneSystem:
     loads: tuple
     q: tuple
     u: tuple
+    definitions: tuple = ()
 
 
-def build_system(robot: RobotSpec) -> KaneSystem:
+class _Names:
+    """Names every non-trivial entry of the kinematic recursion (or none).
+
+    Called on a matrix, it returns the matrix with each entry that is more than
+    an atom replaced by a fresh ``Dummy``, and records the definition. The
+    recursion of :func:`build_system` then handles expressions of a few terms
+    at every link instead of the nested products of all the links before it.
+    """
+
+    def __init__(self, enabled: bool):
+        self.enabled = enabled
+        self.definitions: list = []
+
+    def __call__(self, matrix: sp.Matrix) -> sp.Matrix:
+        if not self.enabled:
+            return matrix
+        return sp.Matrix(matrix).applyfunc(self._name)
+
+    def _name(self, expr):
+        if expr.is_Atom or (expr.is_Mul and len(expr.args) == 2 and expr.args[0].is_Number
+                            and expr.args[1].is_Atom):
+            return expr
+        symbol = sp.Dummy(f"k{len(self.definitions)}")
+        self.definitions.append((symbol, expr))
+        return symbol
+
+
+def _skew(v: sp.Matrix) -> sp.Matrix:
+    """The matrix of ``v ×``."""
+    return sp.Matrix([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
+
+
+def build_system(robot: RobotSpec, *, compact: bool = False) -> KaneSystem:
     """Build frames, points, bodies and weights of *robot* in sympy.physics.mechanics.
 
     Link frame i is oriented relative to frame i−1 by body-fixed rotations:
@@ -81,11 +117,20 @@ def build_system(robot: RobotSpec) -> KaneSystem:
     ``Rx(alpha_{i-1}) Rz(theta_i)`` (modified DH, joint i about/along ``z_i``),
     with q_i added to theta (revolute) or d (prismatic). Angular velocities and
     accelerations of the frames, velocities and accelerations of the points are
-    set explicitly in terms of u_i and u̇_i, each expressed in its own link frame.
+    set explicitly, each expressed in its own link frame: a velocity as its
+    Jacobian times the speeds (``ω_i = J_ωi u``, ``v_Ci = J_Ci u``), an
+    acceleration as the Jacobian times ``u̇`` plus the velocity-product part
+    (``α_i = J_ωi u̇ + ᾱ_i(q, u)``), each Jacobian and velocity-product part
+    obtained from the previous link's through the adjacent direction cosine matrix.
 
     Parameters
     ----------
     robot : RobotSpec
+    compact : bool
+        Name every non-trivial entry of the recursion (Jacobian entries, rotation
+        matrices, velocity-product parts; see :attr:`KaneSystem.definitions`), so
+        that Kane's method works on expressions of a few terms. Off, the model is
+        written out in full (as a reader would inspect it).
 
     Returns
     -------
@@ -110,23 +155,26 @@ def build_system(robot: RobotSpec) -> KaneSystem:
     t = dynamicsymbols._t
     q = list(dynamicsymbols(f"q1:{n + 1}"))
     u = list(dynamicsymbols(f"u1:{n + 1}"))
+    speeds = sp.Matrix(u)
+    rates = sp.Matrix([ui.diff(t) for ui in u])
+    name = _Names(compact)
     base = ReferenceFrame("N")
     origin = Point("O0")
     origin.set_vel(base, 0)
     standard = robot.convention == "standard"
     placed = robot.convention == "urdf"
-    gravity = (robot.gravity[0] * base.x + robot.gravity[1] * base.y
-               + robot.gravity[2] * base.z)
 
     frames, origins, centres, bodies, loads = [], [], [], [], []
     parent, parent_origin = base, origin
     zero = sp.zeros(3, 1)
-    # angular velocity and acceleration of the parent, velocity and acceleration of its
-    # origin, and gravity, all expressed in the parent frame
-    omega, omega_dot, v_origin, a_origin, g_parent = zero, zero, zero, zero, gravity
+    # Of the parent, all in the parent frame: the angular Jacobian and the Jacobian of the
+    # origin's velocity, the angular velocity, the velocity-product parts of the angular
+    # acceleration and of the origin's acceleration, and gravity.
+    jw, jv = sp.zeros(3, n), sp.zeros(3, n)
+    omega, omega_bias, accel_bias = zero, zero, zero
+    g_parent = sp.Matrix(robot.gravity)
     for i, link in enumerate(robot.links):
         revolute = link.is_revolute
-        ui, ui_dot = u[i], u[i].diff(t)
         theta = link.theta + q[i] if revolute else sp.sympify(link.theta)
         d = sp.sympify(link.d) if revolute else link.d + q[i]
         a, alpha = sp.sympify(link.a), sp.sympify(link.alpha)
@@ -145,47 +193,55 @@ def build_system(robot: RobotSpec) -> KaneSystem:
             point = parent_origin.locatenew(f"O{i + 1}", a * parent.x + d * frame.z)
         # Everything below is in frame i: a parent-frame column is brought over by the
         # adjacent rotation only (components in frame i = frame.dcm(parent) · components).
-        rot = frame.dcm(parent)
+        rot = name(frame.dcm(parent))
         z = axis.to_matrix(frame)
-        w_parent, wd_parent = rot * omega, rot * omega_dot
+        jw_parent, omega_parent = name(rot * jw), name(rot * omega)
+        omega_bias_parent = name(rot * omega_bias)
+        jw = sp.Matrix(jw_parent)
         if revolute:
-            omega_i = w_parent + ui * z
-            omega_dot_i = wd_parent + ui_dot * z + w_parent.cross(ui * z)
+            jw[:, i] = z
+            omega = name(omega_parent + u[i] * z)
+            omega_bias = name(omega_bias_parent + omega_parent.cross(u[i] * z))
         else:
-            omega_i, omega_dot_i = w_parent, wd_parent
+            omega, omega_bias = omega_parent, omega_bias_parent
         # The offset O_{i-1} -> O_i is fixed in frame i (standard DH) or in frame i-1
-        # (modified DH), apart from the prismatic stroke along the joint axis.
-        w, wd = (omega_i, omega_dot_i) if standard else (w_parent, wd_parent)
-        offset = point.pos_from(parent_origin).to_matrix(frame)
-        v_i = rot * v_origin + w.cross(offset)
-        a_i = rot * a_origin + wd.cross(offset) + w.cross(w.cross(offset))
+        # (modified DH), apart from the prismatic stroke along the joint axis; w × offset
+        # is -offset × w.
+        if standard:
+            j_turn, w, w_bias = jw, omega, omega_bias
+        else:
+            j_turn, w, w_bias = jw_parent, omega_parent, omega_bias_parent
+        offset = name(point.pos_from(parent_origin).to_matrix(frame))
+        jv = sp.Matrix(name(rot * jv - _skew(offset) * j_turn))
+        accel = rot * accel_bias + w_bias.cross(offset) + w.cross(w.cross(offset))
         if not revolute:
-            v_i += ui * z
-            a_i += ui_dot * z + 2 * w.cross(ui * z)
-        frame.set_ang_vel(base, _vector(frame, omega_i))
-        frame.set_ang_acc(base, _vector(frame, omega_dot_i))
-        point.set_vel(base, _vector(frame, v_i))
-        point.set_acc(base, _vector(frame, a_i))
+            jv[:, i] = jv[:, i] + z
+            accel += 2 * w.cross(u[i] * z)
+        accel_bias = name(accel)
+        frame.set_ang_vel(base, _vector(frame, jw * speeds))
+        frame.set_ang_acc(base, _vector(frame, jw * rates + omega_bias))
+        point.set_vel(base, _vector(frame, jv * speeds))
+        point.set_acc(base, _vector(frame, jv * rates + accel_bias))
 
         r = sp.Matrix(link.com)
         com = point.locatenew(f"C{i + 1}", _vector(frame, r))
-        com.set_vel(base, _vector(frame, v_i + omega_i.cross(r)))
-        com.set_acc(base, _vector(frame, a_i + omega_dot_i.cross(r)
-                                  + omega_i.cross(omega_i.cross(r))))
+        jc = name(jv - _skew(r) * jw)
+        com_bias = name(accel_bias + omega_bias.cross(r) + omega.cross(omega.cross(r)))
+        com.set_vel(base, _vector(frame, jc * speeds))
+        com.set_acc(base, _vector(frame, jc * rates + com_bias))
         ixx, iyy, izz, ixy, iyz, ixz = link.inertia
         # sympy's inertia() takes (frame, ixx, iyy, izz, ixy, iyz, izx)
         central = inertia(frame, ixx, iyy, izz, ixy, iyz, ixz)
         body = RigidBody(f"B{i + 1}", com, frame, link.mass, (central, com))
-        g_i = g_parent.express(frame)
+        g_parent = name(rot * g_parent)
         frames.append(frame)
         origins.append(point)
         centres.append(com)
         bodies.append(body)
-        loads.append((com, link.mass * g_i))
+        loads.append((com, link.mass * _vector(frame, g_parent)))
         parent, parent_origin = frame, point
-        omega, omega_dot, v_origin, a_origin, g_parent = omega_i, omega_dot_i, v_i, a_i, g_i
     return KaneSystem(base, tuple(frames), tuple(origins), tuple(centres), tuple(bodies),
-                      tuple(loads), tuple(q), tuple(u))
+                      tuple(loads), tuple(q), tuple(u), tuple(name.definitions))
 
 
 def _placed_link(link, i: int, qi, parent: ReferenceFrame, parent_origin: Point):
@@ -264,42 +320,6 @@ def _renamed(robot: RobotSpec, mapping: dict) -> RobotSpec:
                    params=tuple(mapping.get(p, p) for p in robot.params))
 
 
-def _stand_in_numbers(robot: RobotSpec) -> tuple[RobotSpec, dict]:
-    """*robot* with every generic number of its geometry, gravity and inertia replaced by
-    a symbol, and the mapping back.
-
-    sympy distributes a number over a sum whenever one multiplies one
-    (``2*(x + y) → 2*x + 2*y``) and asks assumptions of the result, which on the
-    nested expressions of a generic arm (full inertia tensors, offsets that are no
-    multiple of π/2) costs more than Kane's method itself; a symbol is left alone.
-    Integers and angles that are multiples of π/2 stay exact, so that the zeros
-    and ones of a textbook arm still simplify the derivation.
-    """
-    values: dict = {}
-
-    def stand(value, angle: bool = False):
-        value = sp.sympify(value)
-        if value.free_symbols or value.is_Integer:
-            return value
-        if angle and (value / (sp.pi / 2)).is_Integer:
-            return value
-        if value not in values:
-            values[value] = sp.Dummy(f"k{len(values)}")
-        return values[value]
-
-    def sub_link(link):
-        return replace(link, a=stand(link.a), alpha=stand(link.alpha, True), d=stand(link.d),
-                       theta=stand(link.theta, True), mass=stand(link.mass),
-                       com=tuple(map(stand, link.com)), inertia=tuple(map(stand, link.inertia)),
-                       origin=link.origin and tuple(
-                           (tuple(map(stand, xyz)), tuple(stand(a, True) for a in rpy))
-                           for xyz, rpy in link.origin))
-
-    renamed = replace(robot, gravity=tuple(map(stand, robot.gravity)),
-                      links=tuple(map(sub_link, robot.links)))
-    return renamed, {symbol: value for value, symbol in values.items()}
-
-
 def derive(robot: RobotSpec) -> Dynamics:
     """Equations of motion of *robot* by Kane's method.
 
@@ -345,51 +365,64 @@ def derive(robot: RobotSpec) -> Dynamics:
         back = {stand_in: time}
         return replace(dyn, robot=robot, params=robot.params,
                        **{name: matrix.xreplace(back) for name, matrix in dyn.terms().items()})
-    stand_in, back = _stand_in_numbers(robot)
-    if back:
-        dyn = _derive(stand_in)
-        memo: dict = {}
-        return replace(dyn, robot=robot, params=robot.params,
-                       **{name: substitute(matrix, back, memo).as_mutable()
-                          for name, matrix in dyn.terms().items()})
     return _derive(robot)
 
 
 def _derive(robot: RobotSpec) -> Dynamics:
     time = dynamicsymbols._t
-    system = build_system(robot)
+    system = build_system(robot, compact=True)
     n = robot.n
     kane = KanesMethod(system.base, q_ind=system.q, u_ind=system.u,
                        kd_eqs=[qi.diff(time) - ui for qi, ui in zip(system.q, system.u)])
-    kane.kanes_equations(system.bodies, system.loads)
-
-    q, qd, qdd = joint_symbols(n)
-    to_plain = {}
-    for i in range(n):
-        # whole derivatives first: xreplace matches u_i'(t) before it looks inside it
-        to_plain[system.u[i].diff(time)] = qdd[i]
-        to_plain[system.q[i].diff(time)] = qd[i]
-        to_plain[system.u[i]] = qd[i]
-        to_plain[system.q[i]] = q[i]
+    fr, frstar = kane.kanes_equations(system.bodies, system.loads)
     # Fr + Fr* = 0 with Fr* = -(MM u' + nonMM) and, here, Fr the weights only; the torque
-    # that produces u' = qdd is tau = -(Fr + Fr*) = MM qdd + nonMM - Fr = MM qdd - forcing.
-    # MM (``mass_matrix``) is assembled by KanesMethod entry by entry as the coefficient of
-    # u' in -Fr*, i.e. it is d tau / d qdd; -forcing = nonMM - Fr is tau(q, qd, 0).
-    # Converting these two (rather than fr + frstar, which holds both again) halves the
-    # work of the conversion.
-    mass = kane.mass_matrix.xreplace(to_plain)
-    bias_and_gravity = (-kane.forcing).xreplace(to_plain)      # tau(q, qd, 0)
-    leftover = _time_functions((mass, bias_and_gravity))
+    # that produces u' = qdd is tau = -(Fr + Fr*) = MM qdd + nonMM - Fr. MM
+    # (``mass_matrix``) is assembled by KanesMethod from the partial velocities, nonMM
+    # holds the velocity products (u' = 0) and -Fr = G, the gravity torque.
+    udot_zero = dict.fromkeys((ui.diff(time) for ui in system.u), 0)
+    mass = kane.mass_matrix
+    velocity_products = (-frstar).xreplace(udot_zero)
+    gravity = -fr
+
+    # The names of the recursion are put back on symengine, each definition once, so
+    # the result is the DAG of the recursion (the definitions are small; what they
+    # refer to is shared, not copied), in plain symbols.
+    q, qd, qdd = joint_symbols(n)
+    se_q, se_qd, se_qdd = (to_symengine(list(x)) for x in (q, qd, qdd))
+    memo: dict = {}
+    for i in range(n):
+        memo[system.q[i]] = se_q[i]
+        memo[system.u[i]] = se_qd[i]
+        memo[system.u[i].diff(time)] = se_qdd[i]
+    for symbol, definition in system.definitions:
+        memo[symbol] = to_symengine([definition], memo)[0]
+    mass_se = to_symengine(list(mass), memo)
+    bias_se = to_symengine(list(velocity_products), memo)
+    gravity_se = to_symengine(list(gravity), memo)
+    motors = motor_inertia_matrix(robot)
+    motor_se = to_symengine(list(motors), memo)
+    mass_se = [m + j for m, j in zip(mass_se, motor_se)]
+    half = se.Rational(1, 2)
+    # C = ½ ∂c/∂qd (see :func:`symdyn.model.christoffel_from_bias`), symengine's
+    # derivative visiting each node of the DAG once
+    coriolis_se = [half * bias_se[k].diff(se_qd[j]) for k in range(n) for j in range(n)]
+    torque_se = [se.Add(*[mass_se[k * n + j] * se_qdd[j] for j in range(n)])
+                 + bias_se[k] + gravity_se[k] for k in range(n)]
+    symbols = list(q) + list(qd) + list(qdd) + list(robot.params)
+    everything = mass_se + coriolis_se + list(gravity_se) + torque_se
+    stray = set().union(*(e.free_symbols for e in everything)) - set(to_symengine(symbols))
+    if stray:
+        raise SymdynError("Kane's equations kept unknown symbols: "
+                          + ", ".join(sorted(map(str, stray))))
+    values = to_sympy(everything, symbols)
+    M = sp.Matrix(n, n, values[:n * n])
+    C = sp.Matrix(n, n, values[n * n:2 * n * n])
+    G = sp.Matrix(values[2 * n * n:2 * n * n + n])
+    leftover = _time_functions((M, C, G))
     if leftover:
         raise SymdynError("Kane's equations kept functions of time: "
                           + ", ".join(sorted(map(str, leftover))))
-    tau_rigid = mass * qdd + bias_and_gravity
-    G = bias_and_gravity.xreplace(dict.fromkeys(qd, 0))        # tau(q, 0, 0)
-    c = bias_and_gravity - G                                   # tau(q, qd, 0) - G
-    C = christoffel_from_bias(c, qd)
-    motors = motor_inertia_matrix(robot)
-    M = mass + motors
     F = friction_vector(robot, qd)
-    tau = tau_rigid + motors * qdd + F
+    tau = sp.Matrix(values[2 * n * n + n:]) + F
     return Dynamics(robot=robot, method="kane", q=q, qd=qd, qdd=qdd, M=M, C=C, G=G, F=F,
                     tau=tau, params=robot.params)
