@@ -16,14 +16,25 @@ independent of the Lagrange and Newton–Euler ones so that comparing them means
 something.
 
 Velocities and accelerations are handed to sympy explicitly and recursively,
-each expressed in the frame of its own link (``omega_i``, ``omega_dot_i``, ``v_Oi``,
-``a_Oi``, ``v_Ci``, ``a_Ci`` in frame i, each obtained from the previous link's
-through the adjacent direction cosine matrix only). Every dot product inside
-``KanesMethod`` is then between vectors of one frame, no product of the whole
-chain of rotation matrices is formed, and nothing is differentiated with
-respect to time by the library; this is what keeps a 6-axis arm within
-seconds. Kane's method itself (partial velocities, ``Fr``, ``Fr*``, the mass
-matrix and forcing vector) is entirely sympy's ``KanesMethod``.
+each expressed in the frame of its own link and each obtained from the previous
+link's through the adjacent direction cosine matrix only: a velocity as its
+Jacobian times the speeds, an acceleration as the Jacobian times ``u̇`` plus its
+velocity-product part. Every dot product inside ``KanesMethod`` is then between
+vectors of one frame, no product of the whole chain of rotation matrices is
+formed, and nothing is differentiated with respect to time by the library.
+
+For the derivation every non-trivial entry of that recursion (rotation
+matrices, Jacobian entries, velocity-product parts, gravity in each frame) is
+a named symbol (:func:`build_system` with ``compact=True``): the partial
+velocities are then single symbols, and ``KanesMethod`` multiplies expressions
+of a few terms whatever the arm, where the written-out entries of a generic
+arm (full inertia tensors, offsets and twists that are not multiples of π/2)
+nest and grow with every link. The names are put back afterwards on symengine,
+each definition once, which gives the result as a DAG of shared
+subexpressions (converted to sympy keeping the sharing, :mod:`symdyn.bridge`);
+``C = ½ ∂c/∂qd`` is symengine's derivative of that DAG. Kane's method itself
+(partial velocities, ``Fr``, ``Fr*``, the mass matrix) is entirely sympy's
+``KanesMethod``.
 """
 
 from __future__ import annotations
