@@ -27,6 +27,8 @@ from .methods import derive
 from .proof import GiveUp, Prover, attempt_proof
 from .model import METHODS, Dynamics
 from .spec import INERTIAL_FIELDS, RobotSpec, load_robot
+from .inertia import RELATIVE_TOLERANCE
+from .singular_mass import massless_links, rounding_links, semidefinite_message
 
 __all__ = ["check_equivalence", "EquivalenceResult", "TermComparison", "PropertyCheck",
            "tolerance_for", "MIN_DIGITS", "random_states", "HighPrecisionEvaluator", "prove_zero", "TERMS"]
@@ -106,6 +108,7 @@ class EquivalenceResult:
     dynamics: dict = field(default_factory=dict, repr=False, compare=False)
 
     massless: tuple[int, ...] = ()   # 1-based links without mass, inertia or motor
+    rounding: tuple[int, ...] = ()   # 1-based links whose inertia is negative at rounding level
 
     @property
     def ok(self) -> bool:
@@ -134,10 +137,8 @@ class EquivalenceResult:
             verdict = "all methods agree"
         lines = [f"result: {verdict}"]
         if self.singular and self.ok:
-            which = _link_ranges(self.massless)
-            reason = f": {which} carry no inertia" if which else ""
-            lines = [f"result: {'methods agree; ' if total else ''}M is only positive "
-                     f"semi-definite (smallest eigenvalue 0){reason}"]
+            lines = [f"result: {'methods agree; ' if total else ''}"
+                     + semidefinite_message(self.massless, self.rounding)]
         if total:
             lines.append(f"compared at {self.states} random states ({self.digits} digits): "
                          f"{numeric_ok} of {total} within {self.tolerance:.0e}")
@@ -170,30 +171,6 @@ class EquivalenceResult:
         lines += ["", "times: " + ", ".join(f"{k} {v:.2f} s" for k, v in self.times_s.items()),
                   self.summary()]
         return "\n".join(lines)
-
-
-def _link_ranges(links: Sequence[int]) -> str:
-    """``(4, 5, 6)`` → ``"links 4–6"``, ``(2,)`` → ``"link 2"``, ``(1, 3)`` → ``"links 1, 3"``."""
-    if not links:
-        return ""
-    runs, start = [], links[0]
-    for previous, current in zip(links, list(links[1:]) + [None]):
-        if current != previous + 1:
-            runs.append(f"{start}" if start == previous else f"{start}–{previous}")
-            start = current
-    return ("link " if len(links) == 1 else "links ") + ", ".join(runs)
-
-
-def massless_links(robot: RobotSpec) -> tuple[int, ...]:
-    """1-based indices of links with zero mass, zero inertia and no motor inertia."""
-    found = []
-    for index, link in enumerate(robot.links, start=1):
-        values = [link.mass, *link.inertia]
-        if link.motor is not None:
-            values.append(link.motor.inertia)
-        if all(sp.sympify(v) == 0 for v in values):
-            found.append(index)
-    return tuple(found)
 
 
 # --------------------------------------------------------------------------- evaluation
@@ -495,6 +472,7 @@ def check_equivalence(robot: RobotSpec | str, methods: Sequence[str] = METHODS, 
                     proof_note=proofs.get((term, a, b), (None, skipped_note))[1]))
 
         properties = []
+        rounding = rounding_links(robot)
         for method in methods:
             asym = mpmath.mpf(0)
             min_eig = mpmath.inf
@@ -514,8 +492,11 @@ def check_equivalence(robot: RobotSpec | str, methods: Sequence[str] = METHODS, 
                                           for i in range(n) for j in range(n)) / scale)
             scale_m = max(_max_abs(v for r in results[method] for v in r["M"]), mpmath.mpf(1))
             # An eigenvalue within rounding of zero is a singular M (massless links),
-            # which the methods can agree on; a clearly negative one is an error.
-            singular = abs(min_eig) <= tolerance * scale_m
+            # which the methods can agree on; a clearly negative one is an error. Where
+            # the loader accepted inertias negative at the rounding level, "zero" is zero
+            # to the data's precision (the loader's tolerance), not to the check's.
+            zero = tolerance if not rounding else max(tolerance, RELATIVE_TOLERANCE)
+            singular = abs(min_eig) <= zero * scale_m
             properties.append(PropertyCheck(
                 method, float(asym), 0.0 if singular else float(min_eig), float(skew),
                 ok=asym <= tolerance * scale_m and (min_eig > 0 or singular)
@@ -525,4 +506,4 @@ def check_equivalence(robot: RobotSpec | str, methods: Sequence[str] = METHODS, 
                              digits=digits, tolerance=tolerance,
                              comparisons=tuple(comparisons), properties=tuple(properties),
                              times_s=times, dynamics=models,
-                             massless=massless_links(robot))
+                             massless=massless_links(robot), rounding=rounding)

@@ -336,8 +336,10 @@ def operation_report(robot: RobotSpec | str, *, methods: Iterable[str] = METHODS
     from .methods import derive
     from .optimize import solve_cost, tau_program
 
+    from .singular_mass import refuse_forward_dynamics
     say = progress or (lambda message: None)
     robot = load_robot(robot)
+    refuse_forward_dynamics(robot, "the generated code (and so its report) always has qdd")
     methods = tuple(methods)
     models: dict[str, Dynamics] = dict(dynamics or {})
     if emission is not None:

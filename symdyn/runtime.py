@@ -63,6 +63,7 @@ import sympy as sp
 from . import __version__
 from .errors import CodegenError, SymdynError
 from .model import Dynamics
+from .singular_mass import refuse_forward_dynamics, singular_state_message
 from .spec import RobotSpec, load_robot
 
 __all__ = ["load", "Runtime", "cache_dir", "spec_fingerprint", "generated_sources",
@@ -465,8 +466,25 @@ class Runtime:
         return self._call("tau", [("q", q), ("qd", qd), ("qdd", qdd)], params, False)
 
     def qdd(self, q, qd, tau, params=None) -> np.ndarray:
-        """Forward dynamics ``M⁻¹ (tau − C qd − G − F)``, shape ``(..., n)``."""
-        return self._call("qdd", [("q", q), ("qd", qd), ("tau", tau)], params, False)
+        """Forward dynamics ``M⁻¹ (tau − C qd − G − F)``, shape ``(..., n)``.
+
+        Raises
+        ------
+        SymdynError
+            Where M is singular to working precision at a finite state (qdd not finite).
+        """
+        out = self._call("qdd", [("q", q), ("qd", qd), ("tau", tau)], params, False)
+        finite = np.isfinite(out).all(axis=-1)
+        if not finite.all():
+            inputs = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (q, qd, tau)))
+            given = np.all([np.isfinite(a).all(axis=-1) for a in inputs], axis=0)
+            bad = np.argwhere(np.broadcast_to(given & ~finite, finite.shape))
+            if bad.size:
+                index = tuple(int(i) for i in bad[0])
+                where = f"q = {np.asarray(inputs[0])[index].round(6).tolist()}" if index \
+                    else f"q = {np.asarray(inputs[0]).round(6).tolist()}"
+                raise SymdynError(singular_state_message(self.name, where))
+        return out
 
     # ---- the compiled integrator
     def integrate(self, tableau: Tableau, t0: float, t1: float, y0, *, rtol: float,
@@ -652,6 +670,7 @@ def load(robot, *, backend: str = "c", route: str = "cheapest", strict: bool = F
         raise CodegenError(f"unknown route {route!r}; choose one of {', '.join(ROUTES)}")
     source = robot if isinstance(robot, Dynamics) else load_robot(robot, strict=strict)
     spec = source.robot if isinstance(source, Dynamics) else source
+    refuse_forward_dynamics(spec, "the runtime loads generated code, which always has qdd")
     key_route = f"dyn:{source.method}" if isinstance(source, Dynamics) else route
     key = (spec_fingerprint(spec, key_route), backend, str(cache_dir()))
     with _memo_lock:

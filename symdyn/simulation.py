@@ -20,7 +20,9 @@ stop the simulation at the first time a joint leaves them (``status == "limit"``
 
 Forward dynamics needs a positive-definite ``M``: a spec loaded with
 ``physical: warn`` whose inertias are not physical is refused with a message
-naming the links, and so is an ``M(q0)`` that is not positive definite.
+naming the links, a spec whose last links carry no inertia (M singular for
+every q) with the message of ``symdyn check`` before anything is derived, and
+an ``M(q0)`` that is not positive definite with its smallest eigenvalue.
 
 Examples
 --------
@@ -38,6 +40,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import SymdynError
+from .singular_mass import mass_matrix_refusal, refuse_forward_dynamics
 from .spec import RobotSpec, load_robot
 
 __all__ = ["Simulation", "simulate", "simulate_batch", "tableau", "check_forward_dynamics",
@@ -122,7 +125,9 @@ def tableau(method: str):
 
 
 def check_forward_dynamics(spec: RobotSpec, rt, q0, params=None) -> None:
-    """Refuse forward dynamics on non-physical inertia or a non-positive-definite M(q0)."""
+    """Refuse forward dynamics on non-physical inertia, links that leave M singular for
+    every q (:func:`symdyn.singular_mass.refuse_forward_dynamics`, the message of
+    ``symdyn check``) or an M(q0) that is not positive definite."""
     bad = getattr(spec, "nonphysical", ())
     if bad:
         links = ", ".join(str(k) for k in bad)
@@ -132,16 +137,10 @@ def check_forward_dynamics(spec: RobotSpec, rt, q0, params=None) -> None:
             "'physical: warn', which allows inverse dynamics and energy only); use a "
             "physically consistent variant (symdyn.inertia.physically_consistent, or the "
             "bundled *_consistent spec)")
-    M = rt.M(q0, params=params)
-    try:
-        np.linalg.cholesky(M)
-    except np.linalg.LinAlgError:
-        eig = np.linalg.eigvalsh((M + M.T) / 2)
-        raise SymdynError(
-            f"{spec.name}: M(q0) is not positive definite (smallest eigenvalue "
-            f"{eig.min():.3g}), so qdd = M⁻¹(...) does not exist: a joint without mass "
-            "or inertia beyond it, or non-physical data; forward dynamics is refused") \
-            from None
+    refuse_forward_dynamics(spec)
+    reason = mass_matrix_refusal(spec, rt.M(q0, params=params), "q0")
+    if reason:
+        raise SymdynError(reason)
 
 
 def with_friction(spec: RobotSpec, friction) -> RobotSpec:
@@ -271,6 +270,7 @@ def simulate(robot, duration: float, q0, qd0=None, torque=None, method: str = "D
     qd0 = np.zeros(n) if qd0 is None else np.asarray(qd0, dtype=float).reshape(-1)
     if q0.size != n or qd0.size != n:
         raise SymdynError(f"q0 and qd0 need {n} entries each (the robot has {n} joints)")
+    refuse_forward_dynamics(spec)                 # before deriving: known from the spec
     rt = runtime or rt_module.load(spec, route=route, progress=progress)
     check_forward_dynamics(spec, rt, q0, params)
     bounds = _limits(spec, limits)
@@ -390,6 +390,7 @@ def simulate_batch(robot, duration: float, q0s, qd0s=None, t_eval=None,
     qd0s = np.zeros_like(q0s) if qd0s is None else np.atleast_2d(np.asarray(qd0s, float))
     if q0s.shape[1] != n or qd0s.shape != q0s.shape:
         raise SymdynError(f"q0s and qd0s need shape (count, {n})")
+    refuse_forward_dynamics(spec)
     rt = runtime or rt_module.load(spec, route=route)
     check_forward_dynamics(spec, rt, q0s[0], params)
     t_eval = np.array([0.0, float(duration)]) if t_eval is None else np.asarray(t_eval, float)

@@ -58,6 +58,10 @@ REPORT_FILES = ("report.json", "report.md")
 
 
 # ---------------------------------------------------------------------- report
+#: Why code generation stops where forward dynamics is refused.
+GENERATED_QDD = "every target of the generated code has qdd, so no code is written"
+
+
 def report_data(emission: Emission, files: Iterable[str]) -> dict:
     """The ``report.json`` content: :func:`symdyn.report.emission_report` and the stamp.
 
@@ -247,9 +251,11 @@ def emit(dyn: Dynamics, target: str = "c", out: str | Path | None = None, *,
         Unknown target, a Program a function cannot be printed from, or an
         unwritable destination.
     """
+    from ..singular_mass import refuse_forward_dynamics
     say = progress or (lambda message: None)
     _targets(target)
     _check_names(dyn)
+    refuse_forward_dynamics(dyn.robot, GENERATED_QDD)
     if program is None:
         say(f"building the program of {dyn.robot.name} (CSE)")
     emission = method_emission(dyn, program, methods=methods, routes=routes)
@@ -302,10 +308,12 @@ def generate(robot, method: str = DEFAULT_METHOD, target: str = "all",
         The files written.
     """
     from ..methods import derive
+    from ..singular_mass import refuse_forward_dynamics
     from ..spec import load_robot
 
     _targets(target)                       # refuse a bad target before any work
     spec = load_robot(robot, strict=strict)
+    refuse_forward_dynamics(spec, GENERATED_QDD)   # say why before deriving
     say = progress or (lambda message: None)
     if method != CHEAPEST:
         say(f"deriving {spec.name} by {method}")

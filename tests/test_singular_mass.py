@@ -1,0 +1,163 @@
+"""An M that is only positive semi-definite: ``symdyn check`` says so, forward dynamics refuses.
+
+Issue 8, item 5: links 3–4 of a 4-joint arm without mass or inertia give an M whose last
+rows and columns vanish for every q. The check reports "methods agree; M is only positive
+semi-definite ..."; simulation, the runtime, code generation and the report refuse with the
+same sentence (one function, :func:`symdyn.singular_mass.semidefinite_message`), before
+deriving anything, as a SymdynError (CLI: exit 2, no traceback).
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+
+import symdyn
+import symdyn.codegen
+import symdyn.runtime
+import symdyn.simulation
+from symdyn.cli import main
+from symdyn.errors import SpecWarning, SymdynError
+from symdyn.equivalence import check_equivalence
+from symdyn.singular_mass import (forward_dynamics_refusal, massless_links, rounding_links,
+                                  semidefinite_message, singular_joints)
+from symdyn.spec import load_spec_text
+
+ROOT = Path(__file__).resolve().parents[1]
+DERIVE = symdyn.derive          # kept before no_derivation replaces symdyn.methods.derive
+
+HALF_ARM = """
+name: half_arm
+convention: standard
+links:
+  - {joint: revolute, a: 0.3, alpha: pi/2, d: 0.2, theta: 0, mass: 2, com: [0.1, 0, 0],
+     inertia: [0.02, 0.03, 0.04, 0.001, 0, 0]}
+  - {joint: revolute, a: 0.25, alpha: 0, d: 0, theta: 0, mass: 1.5, com: [-0.1, 0, 0.05],
+     inertia: [0.01, 0.02, 0.02, 0, 0, 0]}
+  - {joint: revolute, a: 0, alpha: -pi/2, d: 0, theta: 0, mass: 0, com: [0, 0, 0],
+     inertia: [0, 0, 0, 0, 0, 0]}
+  - {joint: revolute, a: 0, alpha: 0, d: 0.1, theta: 0, mass: 0, com: [0, 0, 0],
+     inertia: [0, 0, 0, 0, 0, 0]}
+"""
+SENTENCE = ("M is only positive semi-definite (smallest eigenvalue 0): links 3–4 carry no "
+            "inertia")
+
+
+@pytest.fixture(scope="module")
+def half_arm(tmp_path_factory):
+    path = tmp_path_factory.mktemp("singular") / "half_arm.yaml"
+    path.write_text(HALF_ARM)
+    return path
+
+
+@pytest.fixture
+def no_derivation(monkeypatch):
+    """Fail the test if anything is derived or generated: the refusal comes first."""
+    import symdyn.methods as methods
+    import symdyn.runtime as runtime
+
+    def forbidden(*args, **kw):
+        raise AssertionError("derived or generated before refusing")
+    monkeypatch.setattr(runtime, "generated_sources", forbidden)
+    monkeypatch.setattr(methods, "derive", forbidden)
+    monkeypatch.setattr(symdyn.codegen, "cheapest_emission", forbidden, raising=False)
+
+
+def test_which_links_and_joints():
+    spec = load_spec_text(HALF_ARM)
+    assert massless_links(spec) == (3, 4) and singular_joints(spec) == (3, 4)
+    assert semidefinite_message(massless_links(spec)) == SENTENCE
+    # a massless link in the middle does not make M singular: not refused
+    middle = load_spec_text(HALF_ARM.replace("mass: 1.5", "mass: 0").replace(
+        "[0.01, 0.02, 0.02, 0, 0, 0]", "[0, 0, 0, 0, 0, 0]").replace(
+        "d: 0.1, theta: 0, mass: 0, com: [0, 0, 0],\n     inertia: [0, 0, 0, 0, 0, 0]",
+        "d: 0.1, theta: 0, mass: 1, com: [0.1, 0, 0],\n     inertia: [0.01, 0.01, 0.01, 0, 0, 0]"))
+    assert massless_links(middle) == (2, 3) and singular_joints(middle) == ()
+    assert forward_dynamics_refusal(middle) is None
+
+
+def test_check_and_forward_dynamics_give_the_same_sentence(half_arm, no_derivation):
+    spec = load_spec_text(HALF_ARM, source="half_arm.yaml")
+    models = {m: DERIVE(spec, m) for m in ("lagrange", "newton_euler")}
+    result = check_equivalence(spec, methods=tuple(models), states=3, dynamics=models)
+    assert result.ok and f"result: methods agree; {SENTENCE}" in result.summary()
+    for call in (lambda: symdyn.simulate(spec, 0.1, np.zeros(4)),
+                 lambda: symdyn.simulation.simulate_batch(spec, 0.1, np.zeros((2, 4))),
+                 lambda: symdyn.runtime.load(spec, backend="numpy", route="newton_euler"),
+                 lambda: symdyn.codegen.generate(spec, "newton_euler", "c", None),
+                 lambda: symdyn.codegen.emit(models["newton_euler"], "c", None)):
+        with pytest.raises(SymdynError) as info:
+            call()
+        assert SENTENCE in str(info.value) and "forward dynamics is refused" in str(info.value)
+
+
+@pytest.mark.parametrize("command", [["simulate", "--duration", "0.1"], ["generate"]])
+def test_cli_refuses_with_exit_2(half_arm, tmp_path, command):
+    args = ["-q", command[0], str(half_arm), *command[1:]]
+    if command[0] == "generate":
+        args += ["--out", str(tmp_path / "out")]
+    result = CliRunner().invoke(main, args)
+    assert result.exit_code == 2, result.output
+    assert SENTENCE in result.output and "Traceback" not in result.output
+    assert not (tmp_path / "out").exists()
+
+
+def _irb140_numpy():
+    path = ROOT / "generated" / "irb140_simplified" / "irb140_simplified_numpy.py"
+    spec = importlib.util.spec_from_file_location("irb140_simplified_numpy_sm", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_rounding_level_inertias_are_semidefinite_not_a_disagreement():
+    """irb140_simplified: rods printed with 1e-6 products of inertia (the loader accepts them
+    as rounding); M's smallest eigenvalue is about -3e-12, which is 0 to the data's precision."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", SpecWarning)
+        spec = symdyn.load_robot("irb140_simplified")
+    assert rounding_links(spec) == (1, 2, 3) and massless_links(spec) == ()
+    result = check_equivalence(spec, methods=("lagrange", "newton_euler"), states=3)
+    assert result.ok and result.singular, result.table()
+    sentence = semidefinite_message(rounding=(1, 2, 3))
+    assert sentence in result.summary()
+    # forward dynamics at any q0 refuses with the same sentence (the shipped code's M)
+    module = _irb140_numpy()
+    runtime = type("R", (), {"M": staticmethod(lambda q, params=None: module.M(q))})()
+    for q0 in np.random.default_rng(3).uniform(-2, 2, (3, 3)):
+        with pytest.raises(SymdynError) as info:
+            symdyn.simulation.check_forward_dynamics(spec, runtime, q0)
+        assert sentence in str(info.value)
+
+
+def test_a_physical_inertia_stays_positive_definite():
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", SpecWarning)
+        spec = symdyn.load_robot("irb140_simplified_consistent")
+    assert rounding_links(spec) == ()
+
+
+def test_runtime_qdd_refuses_a_state_where_m_is_singular(monkeypatch):
+    rt = symdyn.runtime.load("twolink", backend="numpy", route="newton_euler")
+    q = np.array([[0.1, 0.2], [0.3, 0.4]])
+    assert np.isfinite(rt.qdd(q, q, q)).all()
+    real = type(rt)._call
+
+    def singular_second(self, name, args, params, matrix):
+        out = real(self, name, args, params, matrix)
+        if name == "qdd":
+            out = out.copy()
+            out[1] = np.inf
+        return out
+    monkeypatch.setattr(type(rt), "_call", singular_second)
+    with pytest.raises(SymdynError, match=r"M is singular to working precision at "
+                       r"q = \[0.3, 0.4\]"):
+        rt.qdd(q, q, q)
+    nan_in = q.copy()
+    nan_in[1, 0] = np.nan                 # not finite in: not finite out, no error
+    assert not np.isfinite(rt.qdd(nan_in, q, q)[1]).all()
