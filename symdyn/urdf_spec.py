@@ -10,16 +10,19 @@ give the same :class:`~symdyn.spec.RobotSpec`.
 from __future__ import annotations
 
 import re
+import warnings
+from dataclasses import replace
 from decimal import Decimal, localcontext
 from pathlib import Path
 
 import sympy as sp
 
+from .errors import SpecError, SpecWarning
 from .exprparse import RESERVED_NAMES, parse_with_symbols
 from .spec import RobotSpec, load_spec_text
 from .urdf import UrdfChain, Value, merged_inertial, read_urdf
 
-__all__ = ["spec_text", "load_urdf", "exact_text"]
+__all__ = ["spec_text", "load_urdf", "exact_text", "urdf_element", "in_urdf"]
 
 
 def exact_text(value: sp.Expr) -> str:
@@ -177,7 +180,88 @@ def load_urdf(path: str | Path, base: str | None = None, tip: str | None = None,
     """Load the serial chain of a URDF file as a :class:`~symdyn.spec.RobotSpec`.
 
     The chain is written as spec text by :func:`spec_text` and read by the
-    ordinary spec loader, so every rule of a spec applies to it.
+    ordinary spec loader, so every rule of a spec applies to it; its errors and
+    warnings name the URDF file and element (:func:`urdf_element`), not the link
+    and field of spec text the user never saw.
     """
-    chain = read_urdf(path, base=base, tip=tip)
-    return load_spec_text(spec_text(chain), source=Path(path).name, strict=strict)
+    source = Path(path).name
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        chain = read_urdf(path, base=base, tip=tip)
+        try:
+            robot = load_spec_text(spec_text(chain), source=source, strict=strict)
+        except SpecError as exc:
+            raise in_urdf(exc, chain) from None
+    said, texts = set(), []
+    for record in caught:
+        if not issubclass(record.category, SpecWarning):
+            warnings.warn_explicit(record.message, record.category, record.filename,
+                                   record.lineno)
+            continue
+        text = _urdf_warning(str(record.message), chain, source)
+        key = text.split(" (link ")[0]              # the reader may have said it already
+        if key not in said:
+            said.add(key)
+            texts.append(text)
+            warnings.warn(text, SpecWarning, stacklevel=2)
+    return replace(robot, warnings=tuple(texts))
+
+
+_FIELD = re.compile(r"^(?P<name>[a-z_]+)(\[(?P<index>\d+)\])?(\.(?P<sub>[a-z]+))?"
+                    r"(\[(?P<part>[a-z]+)\])?$")
+_INERTIAL = {"mass": "<inertial><mass value>", "com": "<inertial><origin xyz>",
+             "inertia": "<inertial><inertia>", "inertia_rpy": "<inertial><origin rpy>"}
+
+
+def urdf_element(chain: UrdfChain, link: int | None, field: str | None) -> str | None:
+    """The URDF element a field of link *link* (1-based) of the imported spec came from.
+
+    Examples
+    --------
+    >>> from symdyn.urdf import read_urdf_text
+    >>> chain = read_urdf_text('<robot name="p"><link name="base"/><link name="arm">'
+    ...     '<inertial><mass value="2"/><inertia ixx="0.1" iyy="0.1" izz="0.01" ixy="0" '
+    ...     'iyz="0" ixz="0"/></inertial></link><joint name="hinge" type="continuous">'
+    ...     '<parent link="base"/><child link="arm"/></joint></robot>', "p.urdf")
+    >>> urdf_element(chain, 1, "inertia"), urdf_element(chain, 1, "origin[1].rpy[pitch]")
+    ('<link name="arm"><inertial><inertia>', '<joint name="hinge"><origin rpy>')
+    """
+    if link is None or not 1 <= link <= len(chain.bodies):
+        return None
+    body = chain.bodies[link - 1]
+    match = _FIELD.match(field or "")
+    name = match.group("name") if match else None
+    if name == "origin":
+        index = int(match.group("index") or 1) - 1
+        joint = body.origin[index].joint if index < len(body.origin) else body.joint.name
+        sub = f' {match.group("sub")}' if match.group("sub") else ""
+        return f'<joint name="{joint}"><origin{sub}>'
+    if name in ("axis", "limits"):
+        tag = {"axis": "<axis xyz>", "limits": "<limit>"}[name]
+        return f'<joint name="{body.joint.name}">{tag}'
+    if name in _INERTIAL:
+        if len(body.parts) == 1 and not body.parts[0].path:
+            return f'<link name="{body.parts[0].link}">{_INERTIAL[name]}'
+        links = ", ".join(f'<link name="{p.link}">' for p in body.parts)
+        return (f"the inertials of {links} merged into the body moved by "
+                f'<joint name="{body.joint.name}">')
+    return f'<joint name="{body.joint.name}"> and its child <link name="{body.link}">'
+
+
+def in_urdf(error: SpecError, chain: UrdfChain) -> SpecError:
+    """*error* of the spec loader on an imported chain, naming the URDF element."""
+    element = urdf_element(chain, error.link, error.field)
+    if element is None:
+        return SpecError(error.message, source=chain.source)
+    return SpecError(f"{element}: {error.message} (link {error.link}, field {error.field} "
+                     "of the imported spec)", source=chain.source)
+
+
+def _urdf_warning(text: str, chain: UrdfChain, source: str) -> str:
+    """A spec-loader warning (``SOURCE: link K: field F: message``) in URDF terms."""
+    match = re.match(rf"^{re.escape(source)}: link (\d+): field ([^:]+): (.*)$", text, re.S)
+    if not match:
+        return text
+    link, field, message = int(match.group(1)), match.group(2), match.group(3)
+    return (f"{source}: {urdf_element(chain, link, field)}: {message} (link {link}, field "
+            f"{field} of the imported spec)")

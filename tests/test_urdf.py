@@ -102,13 +102,19 @@ def test_random_urdf_matches_pinocchio(joints, seed, methods, urdf_tmp, rng):
         _compare(num, model, rng, f"{joints} seed {seed} {method}")
 
 
-def test_random_urdf_has_what_the_test_claims(urdf_tmp):
-    """The random arms really have off-z axes, fixed runs, turned inertias and a tool."""
-    path, robot = _random_case("RRPR", 3, urdf_tmp)
+@pytest.mark.parametrize("joints, seed", [("RPC", 1), ("PRR", 2), ("RRPR", 3)])
+def test_random_urdf_has_what_the_test_claims(joints, seed, urdf_tmp):
+    """Each random arm really has off-z axes, fixed runs, a prismatic joint, inertial
+    frames turned against their links and a tool (the fast RPC case too)."""
+    import re
+    path, robot = _random_case(joints, seed, urdf_tmp)
     assert any(tuple(link.axis) != (0, 0, 1) for link in robot.links)
     assert any(len(link.origin) >= 3 for link in robot.links)          # 2 fixed + own
     text = path.read_text()
     assert text.count('type="fixed"') >= 5 and 'type="prismatic"' in text
+    turned = [rpy for rpy in re.findall(r'<inertial><origin xyz="[^"]*" rpy="([^"]*)"', text)
+              if any(float(a) != 0 for a in rpy.split())]
+    assert len(turned) >= 3
 
 
 def _generated_numpy(name: str):
@@ -331,10 +337,74 @@ def test_near_right_angle_rpy_in_a_spec_is_the_dh_twist_warning():
                        strict=True)
 
 
-def test_size_limit(monkeypatch):
+def test_size_limit(monkeypatch, tmp_path):
     import symdyn.urdf as urdf
     monkeypatch.setattr(urdf, "MAX_URDF_BYTES", 100)
     rejected(_arm(), "larger than 100 bytes")
+    path = tmp_path / "arm.urdf"                  # a file: refused before it is read
+    path.write_text(_arm())
+    with pytest.raises(SpecError, match=r"^arm.urdf: the URDF is larger than 100 bytes"):
+        urdf.read_urdf(path)
+
+
+def test_external_dtd_is_not_fetched(tmp_path):
+    """An external DTD (SYSTEM) and a parameter entity are refused, never read."""
+    dtd = tmp_path / "evil.dtd"
+    dtd.write_text('<!ENTITY name "FROM_THE_DTD">')
+    for text in (f'<?xml version="1.0"?><!DOCTYPE robot SYSTEM "file://{dtd}">'
+                 '<robot name="&name;"><link name="a"/></robot>',
+                 f'<?xml version="1.0"?><!DOCTYPE robot [<!ENTITY % p SYSTEM "file://{dtd}">'
+                 '%p;]><robot name="&name;"><link name="a"/></robot>'):
+        message = rejected(text, "DTD or entities")
+        assert "FROM_THE_DTD" not in message
+
+
+def _warnings_of(path, **kw):
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        robot = symdyn.load_robot(path, **kw)
+    return robot, [str(w.message) for w in caught if issubclass(w.category, SpecWarning)]
+
+
+def test_spec_warnings_and_errors_of_a_urdf_name_the_urdf_element(tmp_path):
+    """A .urdf passed directly: the spec loader's warnings (triangle inequality, near-pi/2
+    rpy) and strict errors name the URDF file and element, each said once."""
+    text = _arm().replace('<inertia ixx="0.1" iyy="0.1" izz="0.1"',
+                          '<origin rpy="0 1.5708 0"/><inertia ixx="0.1" iyy="0.1" izz="0.5"')
+    text = text.replace('<axis', '<origin rpy="1.5708 0 0"/><axis')
+    path = tmp_path / "arm.urdf"
+    path.write_text(text)
+    robot, said = _warnings_of(path)
+    assert said and all(m.startswith("arm.urdf: <") for m in said), said
+    assert not any("field" in m.split(": ")[1] for m in said)
+    joint_rpy = [m for m in said if m.startswith('arm.urdf: <joint name="j1"><origin rpy>: '
+                                                 "1.5708 is 3.7e-6 from pi/2")]
+    inertial_rpy = [m for m in said if m.startswith('arm.urdf: <link name="b"><inertial>'
+                                                    "<origin rpy>: 1.5708 is 3.7e-6")]
+    assert len(joint_rpy) == 1 and len(inertial_rpy) == 1, said
+    assert any(m.startswith('arm.urdf: <link name="b"><inertial><inertia>: the inertia '
+                            "breaks the triangle inequality") for m in said), said
+    assert robot.warnings == tuple(dict.fromkeys(said))
+    with pytest.raises(SpecError) as info:
+        symdyn.load_robot(path, strict=True)
+    assert str(info.value).startswith('arm.urdf: <joint name="j1"><origin rpy>: 1.5708 is')
+    from click.testing import CliRunner
+    from symdyn.cli import main
+    result = CliRunner().invoke(main, ["-q", "show", str(path), "--strict"])
+    assert result.exit_code == 2 and '<joint name="j1"><origin rpy>' in result.output
+    assert "Traceback" not in result.output
+
+
+def test_merged_body_is_named_by_its_links():
+    from symdyn.urdf_spec import urdf_element
+    text = _arm(extra=_LINK.format(n="tool")).replace(
+        "</robot>", '<joint name="t" type="fixed"><parent link="b"/><child link="tool"/>'
+        '<origin xyz="0 0 0.5"/></joint></robot>')
+    chain = read_urdf_text(text, "arm.urdf")
+    assert urdf_element(chain, 1, "inertia") == ('the inertials of <link name="b">, '
+                                                 '<link name="tool"> merged into the body '
+                                                 'moved by <joint name="j1">')
+    assert urdf_element(chain, 1, "axis") == '<joint name="j1"><axis xyz>'
 
 
 def test_urdf_spec_fields_are_checked():
