@@ -1,8 +1,11 @@
-"""A 7-joint URDF arm: `symdyn check` and `symdyn generate` times, generated C against Pinocchio.
+"""7-joint URDF arms: `symdyn check` and `symdyn generate` times, generated C against Pinocchio.
 
-1. ``symdyn check ROBOT`` and ``symdyn generate ROBOT`` run as subprocesses; both the
-   wall-clock time and the CPU time of the child are printed, because on a shared
-   machine the wall clock mostly measures the other processes (targets: 120 s each).
+For each ROBOT (default: both bundled 7-joint URDF arms, ``panda`` and ``iiwa14``):
+
+1. ``symdyn check ROBOT.urdf`` and ``symdyn generate ROBOT.urdf`` run as subprocesses;
+   the wall-clock time, the CPU time of the child and the load average before and after
+   are printed, because on a shared machine the wall clock mostly measures the other
+   processes (targets: 120 s each).
 2. The generated C of ROBOT (the committed ``generated/ROBOT/`` by default) against
    Pinocchio's C++ on the model Pinocchio reads from the same URDF
    (``pinocchio.buildModelFromUrdf``), through the harness of ``benchmarks/evaluate.py``
@@ -11,8 +14,8 @@
 
 Usage::
 
-    python benchmarks/urdf.py [--robot iiwa14] [--pinbench PATH] [--states 10000]
-                              [--skip-derivation]
+    python benchmarks/urdf.py [--robot panda --robot iiwa14] [--pinbench PATH]
+                              [--states 10000] [--skip-derivation]
 """
 
 from __future__ import annotations
@@ -54,7 +57,8 @@ def timed(command: list[str]) -> tuple[float, float, int]:
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--robot", default="iiwa14", help="a bundled URDF arm")
+    parser.add_argument("--robot", action="append", default=None,
+                        help="a bundled URDF arm (repeatable; default: panda and iiwa14)")
     parser.add_argument("--pinbench", type=Path, help="a built Pinocchio harness")
     parser.add_argument("--states", type=int, default=10_000)
     parser.add_argument("--rounds", type=int, default=3)
@@ -65,7 +69,13 @@ def main(argv=None) -> int:
     import symdyn
     import oracle.pin_model as pin_model_module
 
-    name = args.robot
+    for name in args.robot or ["panda", "iiwa14"]:
+        bench_robot(name, args, pin, symdyn, pin_model_module)
+    return 0
+
+
+def bench_robot(name: str, args, pin, symdyn, pin_model_module) -> None:
+    """Steps 1 and 2 of the module docstring for one bundled URDF arm."""
     urdf = ROOT / "symdyn" / "robots" / "urdf" / f"{name}.urdf"
     python = sys.executable
     code = ROOT / "generated" / name
@@ -76,9 +86,11 @@ def main(argv=None) -> int:
                     ("check", [python, "-m", "symdyn", "-q", "check", str(urdf)]),
                     ("generate", [python, "-m", "symdyn", "-q", "generate", str(urdf),
                                   "--out", str(work / name)])):
+                load = os.getloadavg()[0]
                 wall, cpu, code_ = timed(command)
                 print(f"symdyn {label} {urdf.name}: {wall:.1f} s wall, {cpu:.1f} s CPU "
-                      f"(exit {code_}; target 120 s)")
+                      f"(exit {code_}; target 120 s; load average {load:.1f} -> "
+                      f"{os.getloadavg()[0]:.1f} on {os.cpu_count()} cores)", flush=True)
             code = work / name
         evaluate = _evaluate_module()
         with warnings.catch_warnings():
@@ -113,7 +125,6 @@ def main(argv=None) -> int:
             print(f"  {ours_name:<4} {ours[ours_name]:9.1f} ns   {pin_name:<9} "
                   f"{theirs[pin_name]:9.1f} ns   ratio {ratio:6.3f}"
                   + (f"  (target {target}){mark}" if target else ""))
-    return 0
 
 
 if __name__ == "__main__":
