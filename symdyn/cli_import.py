@@ -7,6 +7,7 @@ Kept apart from :mod:`symdyn.cli`, which only registers it; see
 from __future__ import annotations
 
 import sys
+import warnings
 from pathlib import Path
 
 import click
@@ -47,19 +48,19 @@ def import_urdf(state, urdf: str, base, tip, dh: bool, name, out) -> None:
       symdyn import panda.urdf --tip panda_link8 --dh
     """
     from .cli import _user_errors
-    from .spec import load_spec_text
     from .urdf import read_urdf
-    from .urdf_spec import robot_name, spec_text
+    from .urdf_spec import chain_spec, robot_name
 
     with _user_errors(state):
         state.progress(f"reading {urdf}")
-        chain = read_urdf(urdf, base=base, tip=tip)
+        with warnings.catch_warnings(record=True) as read:
+            warnings.simplefilter("always")
+            chain = read_urdf(urdf, base=base, tip=tip)
         if name is not None and robot_name(name) != name:
             from .errors import SpecError
             raise SpecError(f"robot name {name!r} is not allowed; use [a-z][a-z0-9_]*",
                             field="name")
-        text = spec_text(chain, name=name)
-        robot = load_spec_text(text, source=Path(urdf).name)
+        robot, text = chain_spec(chain, name=name, earlier=read)
         if dh:
             from .dh_extract import dh_tables, dh_text
             text += "\n" + dh_text(dh_tables(robot))

@@ -22,7 +22,7 @@ from .exprparse import RESERVED_NAMES, parse_with_symbols
 from .spec import RobotSpec, load_spec_text
 from .urdf import UrdfChain, Value, merged_inertial, read_urdf
 
-__all__ = ["spec_text", "load_urdf", "exact_text", "urdf_element", "in_urdf"]
+__all__ = ["spec_text", "load_urdf", "exact_text", "urdf_element", "in_urdf", "chain_spec"]
 
 
 def exact_text(value: sp.Expr) -> str:
@@ -184,27 +184,40 @@ def load_urdf(path: str | Path, base: str | None = None, tip: str | None = None,
     warnings name the URDF file and element (:func:`urdf_element`), not the link
     and field of spec text the user never saw.
     """
-    source = Path(path).name
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         chain = read_urdf(path, base=base, tip=tip)
+    robot, _ = chain_spec(chain, strict=strict, earlier=caught)
+    return robot
+
+
+def chain_spec(chain: UrdfChain, name: str | None = None, strict: bool = False,
+               earlier=()) -> tuple[RobotSpec, str]:
+    """The spec of *chain* and its text; warnings and errors name the URDF element.
+
+    *earlier* are warning records of reading the chain, said again (once each)
+    with the spec loader's own.
+    """
+    text = spec_text(chain, name=name)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
         try:
-            robot = load_spec_text(spec_text(chain), source=source, strict=strict)
+            robot = load_spec_text(text, source=chain.source, strict=strict)
         except SpecError as exc:
             raise in_urdf(exc, chain) from None
     said, texts = set(), []
-    for record in caught:
+    for record in list(earlier) + list(caught):
         if not issubclass(record.category, SpecWarning):
             warnings.warn_explicit(record.message, record.category, record.filename,
                                    record.lineno)
             continue
-        text = _urdf_warning(str(record.message), chain, source)
-        key = text.split(" (link ")[0]              # the reader may have said it already
+        message = _urdf_warning(str(record.message), chain, chain.source)
+        key = message.split(" (link ")[0]           # the reader may have said it already
         if key not in said:
             said.add(key)
-            texts.append(text)
-            warnings.warn(text, SpecWarning, stacklevel=2)
-    return replace(robot, warnings=tuple(texts))
+            texts.append(message)
+            warnings.warn(message, SpecWarning, stacklevel=3)
+    return replace(robot, warnings=tuple(texts)), text
 
 
 _FIELD = re.compile(r"^(?P<name>[a-z_]+)(\[(?P<index>\d+)\])?(\.(?P<sub>[a-z]+))?"

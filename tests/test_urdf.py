@@ -393,6 +393,11 @@ def test_spec_warnings_and_errors_of_a_urdf_name_the_urdf_element(tmp_path):
     result = CliRunner().invoke(main, ["-q", "show", str(path), "--strict"])
     assert result.exit_code == 2 and '<joint name="j1"><origin rpy>' in result.output
     assert "Traceback" not in result.output
+    result = CliRunner().invoke(main, ["import", str(path), "-o", str(tmp_path / "a.yaml")])
+    assert result.exit_code == 0, result.output
+    assert 'arm.urdf: <link name="b"><inertial><inertia>: the inertia breaks' in result.output
+    assert result.output.count('<joint name="j1"><origin rpy>: 1.5708') == 1
+    assert "link 1: field" not in result.output
 
 
 def test_merged_body_is_named_by_its_links():
