@@ -104,20 +104,35 @@ def robot_info(spec: RobotSpec, width: int | None = None) -> str:
     twolink: 2 joints (RR), standard DH, from symdyn/robots/twolink.yaml
     """
     width = width or screen_width()
-    lines = [f"{spec.name}: {spec.n} joints ({spec.joint_types}), {spec.convention} DH, "
+    placed = spec.convention == "urdf"
+    kind = "URDF joint placements" if placed else f"{spec.convention} DH"
+    lines = [f"{spec.name}: {spec.n} joints ({spec.joint_types}), {kind}, "
              f"from {spec.source}", ""]
     lines += textwrap.wrap(spec.description or "(no description)", width) + [""]
     gravity = ", ".join(_show(g) for g in spec.gravity)
     lines.append(f"gravity [{gravity}] m/s^2 in the base frame")
-    rows = [("link", "joint", "a", "alpha", "d", "theta", "mass", "motor", "friction")]
+    if placed:
+        rows = [("link", "joint", "origin xyz / rpy (each placement)", "axis", "mass",
+                 "motor", "friction")]
+    else:
+        rows = [("link", "joint", "a", "alpha", "d", "theta", "mass", "motor", "friction")]
     for k, link in enumerate(spec.links, start=1):
-        rows.append((str(k), link.joint, _show(link.a), _show(link.alpha), _show(link.d),
-                     _show(link.theta), _show(link.mass),
+        if placed:
+            origin = "; ".join(f"[{', '.join(_show(v) for v in xyz)}] / "
+                               f"[{', '.join(_show(v) for v in rpy)}]"
+                               for xyz, rpy in link.origin)
+            geometry = (origin, "[" + ", ".join(_show(v) for v in link.axis) + "]")
+        else:
+            geometry = (_show(link.a), _show(link.alpha), _show(link.d), _show(link.theta))
+        rows.append((str(k), link.joint, *geometry, _show(link.mass),
                      f"G={_show(link.motor.gear)}" if link.motor else "-",
                      "yes" if link.friction else "-"))
     widths = [max(len(row[i]) for row in rows) for i in range(len(rows[0]))]
     lines += ["  ".join(cell.ljust(w) for cell, w in zip(row, widths)).rstrip()
               for row in rows]
+    if placed:                     # the DH tables of the chain, where its axes allow them
+        from .dh_extract import dh_tables, dh_text
+        lines += [""] + dh_text(dh_tables(spec)).rstrip("\n").splitlines()
     names = ", ".join(p.name for p in spec.params) or "none"
     lines += ["", f"free parameters ({len(spec.params)}): {names}"]
     return "\n".join(lines)   # the spec's warnings are the loader's to print, once

@@ -451,6 +451,20 @@ def test_cli_import_and_urdf_robot_argument(tmp_path):
     assert result.exit_code == 2 and "select the chain of a .urdf file" in result.output
 
 
+def test_show_info_of_a_urdf_arm_gives_placements_and_dh_tables():
+    """`show --info` of a convention: urdf spec prints its placements (not an all-zero DH
+    table) and the DH tables the chain's axes allow."""
+    from click.testing import CliRunner
+    from symdyn.cli import main
+    result = CliRunner().invoke(main, ["-q", "show", "iiwa14", "--info"])
+    assert result.exit_code == 0, result.output
+    assert "URDF joint placements" in result.output and "urdf DH" not in result.output
+    assert "[0, 0, 0.1575] / [0, 0, 0]" in result.output         # iiwa_joint_1 <origin>
+    assert "# standard DH" in result.output and "# modified DH" in result.output
+    # iiwa_joint_1 and _2 origins, 0.1575 + 0.2025 m, are d1 of the standard table
+    assert "#   1: a 0, alpha pi/2, d 0.36, theta pi" in result.output
+
+
 # --------------------------------------------------------------------- DH extraction
 
 @pytest.mark.slow     # minutes each on a loaded machine; the 3-joint cases below are quick
