@@ -210,7 +210,10 @@ class HighPrecisionEvaluator:
         for symbol, name in zip(self.symbols, self._names):
             env[symbol] = se.RealMPFR(repr(float(by_name[name])), bits)
         for temp, expr, free in self.steps:
-            env[temp] = expr.xreplace({f: env[f] for f in free})
+            value = expr.xreplace({f: env[f] for f in free})
+            # An exact constant (cos(3/10), sqrt(2) …) would otherwise stay symbolic and
+            # be carried, growing, through every later step.
+            env[temp] = value if value.is_Number else value.evalf(bits, real=True)
         out = []
         with mpmath.workprec(bits):  # mpf(str) parses at the current precision
             for expr, free in self.outputs:
