@@ -286,16 +286,39 @@ def axisymmetric_end(link: LinkSpec, convention: str) -> bool:
     """
     if not link.is_revolute:
         return False
-    com, inertia = _in_joint_frame(link, convention)
+    rotation, translation = _joint_to_link(link, convention)
+    com = rotation * sp.Matrix(link.com) + translation
+    inertia = rotation * link.inertia_matrix * rotation.T
     if convention == "urdf":
         k = sp.Matrix(link.axis)
-        along = sp.simplify((k.T * inertia * k)[0])
-        across = sp.simplify((inertia.trace() - along) / 2)
+        along = (k.T * inertia * k)[0]
+        across = (inertia.trace() - along) / 2
         symmetric = across * (sp.eye(3) - k * k.T) + along * k * k.T
-        return (all(sp.simplify(e) == 0 for e in com.cross(k))
-                and all(sp.simplify(e) == 0 for e in inertia - symmetric))
-    return (com[0] == 0 and com[1] == 0 and inertia[0, 1] == 0 and inertia[0, 2] == 0
-            and inertia[1, 2] == 0 and sp.simplify(inertia[0, 0] - inertia[1, 1]) == 0)
+        return all(_is_zero(e) for e in (*com.cross(k), *(inertia - symmetric)))
+    return all(_is_zero(e) for e in (com[0], com[1], inertia[0, 1], inertia[0, 2],
+                                     inertia[1, 2], inertia[0, 0] - inertia[1, 1]))
+
+
+def _is_zero(expr) -> bool:
+    """Whether *expr* is exactly zero.
+
+    A constant that is clearly nonzero at 30 digits is not (``sympy.simplify`` of
+    the rotated inertia of a generic link, ``cos(1.570712)`` and all, takes
+    seconds); anything else is decided exactly by ``sympy.simplify``.
+
+    Examples
+    --------
+    >>> _is_zero(sp.cos(sp.Rational(1570712, 10**6))), _is_zero(sp.cos(sp.pi / 2))
+    (False, True)
+    """
+    expr = sp.sympify(expr)
+    if expr.is_number:
+        value = sp.N(expr, 30)
+        if value.is_Number and abs(value) > sp.Float("1e-20", 30):
+            return False
+    return sp.simplify(expr) == 0
+
+
 
 
 def _end_link(link: LinkSpec, convention: str) -> LinkSpec:
