@@ -8,7 +8,7 @@ so an execution error is a failed check. Needs the ``notebooks`` extra
 (nbclient, nbformat, ipykernel, matplotlib) and, for ``02_puma560``, a C compiler.
 
 Run only these with ``pytest tests/test_notebooks.py``; each takes from half a
-minute to a minute and a half on a two-core machine.
+minute to about two minutes on a loaded two-core machine.
 """
 
 from __future__ import annotations
@@ -25,8 +25,8 @@ NOTEBOOKS = ("01_two_link_three_ways", "02_puma560", "03_formulations_compared",
              "04_puma560_simulation", "05_irb140_model_fidelity",
              "06_identification", "07_regressor_and_base_parameters")
 KERNEL = "python3"
-#: Longest a single cell may run (the derivations of a 6-joint arm in notebook 03 are the
-#: slowest step, about a minute on a loaded two-core machine).
+#: Longest a single cell may run (the slowest cells, notebook 03's derivations and emissions
+#: of generic arms, take about a minute and a half on a loaded two-core machine).
 CELL_TIMEOUT_S = 900
 _ANSI = re.compile(r"\x1b\[[0-9;]*m")
 
@@ -72,22 +72,8 @@ def test_notebook_is_committed_clean(name):
             assert cell.execution_count is None, f"{name}: cell {index} has an execution count"
 
 
-#: Notebooks written against the first, expanded Lagrange derivation. Since the Lagrange
-#: result is nested (shared subexpressions, not a polynomial normal form), notebook 02's
-#: entry-by-entry trigsimp display runs for many minutes and notebook 03's asserted facts
-#: about "closed-form Lagrange after CSE" (n^4 growth, most expensive at n = 6) no longer
-#: describe what it measures. Both must be rewritten for the nested form; until then their
-#: execution is a known failure, reported as xfail rather than hidden.
-NEEDS_REWRITE = {
-    "02_puma560": "displays every M entry through trigsimp of the nested Lagrange form",
-    "03_formulations_compared": "asserts closed-form Lagrange facts; Lagrange is nested now",
-}
-
-
 @pytest.mark.slow
-@pytest.mark.parametrize("name", [
-    pytest.param(name, marks=pytest.mark.xfail(reason=NEEDS_REWRITE[name], run=False))
-    if name in NEEDS_REWRITE else name for name in NOTEBOOKS])
+@pytest.mark.parametrize("name", NOTEBOOKS)
 def test_notebook_executes(name):
     """Execute every cell; any exception (including a failed assert) fails the test."""
     _kernel_available()
