@@ -1,12 +1,12 @@
 """Fast numerical evaluation of a :class:`~symdyn.model.Dynamics` (``dyn.numeric()``).
 
 Each term is converted to symengine keeping its shared subexpressions shared
-(:mod:`symdyn.bridge`), reduced by symengine's common-subexpression elimination
-(C++, linear in the shared form) and turned into a flat list of numpy
-operations, one per distinct node, that runs on whole arrays of states at once.
-Preparing an evaluator therefore costs time proportional to the shared form of
-the expressions — well under a second for a 7-joint arm whose Newton–Euler C
-would print as hundreds of thousands of operations — and nothing is compiled.
+(:mod:`symdyn.bridge`) and turned into a flat list of numpy operations, one
+per distinct node (constant subexpressions folded), that runs on whole arrays
+of states at once. Preparing an evaluator therefore costs time proportional to
+the shared form of the expressions — a few tenths of a second per term for a
+7-joint arm whose C would print as hundreds of thousands of operations — and
+nothing is compiled.
 For operation-optimised compiled code use ``symdyn generate``.
 
 Examples
@@ -28,6 +28,7 @@ import numpy as np
 import symengine as se
 
 from .bridge import to_symengine
+from .program import deep_recursion
 
 __all__ = ["NumericDynamics", "StraightLine"]
 
@@ -57,13 +58,14 @@ class StraightLine:
     """
 
     def __init__(self, args, exprs):
-        replacements, reduced = se.cse(list(exprs))
+        # Each distinct node becomes one step (symengine nodes are compared by
+        # structure, so equal subtrees are one step): the derivations hand out
+        # shared DAGs already, on which a CSE pass costs more than it finds.
         self.n_args = len(args)
         self.steps: list[tuple] = []
         self.slots: dict = {a: k for k, a in enumerate(args)}
-        for temp, expr in replacements:
-            self.slots[temp] = self._emit(expr)
-        self.outputs = [self._emit(e) for e in reduced]
+        with deep_recursion():
+            self.outputs = [self._emit(e) for e in exprs]
 
     def _emit(self, node) -> int:
         got = self.slots.get(node)
@@ -72,25 +74,33 @@ class StraightLine:
         kind = type(node).__name__
         if kind in ("BooleanTrue", "BooleanFalse"):
             step = ("const", float(kind == "BooleanTrue"), ())
-        elif not node.free_symbols:
+        elif not node.args:
+            if kind in ("Symbol", "Dummy"):
+                raise TypeError(f"{node} is no argument of the function")
             step = ("const", float(node), ())
-        elif kind in ("Add", "Mul"):
-            step = (kind, None, tuple(self._emit(a) for a in node.args))
-        elif kind == "Pow":
-            base, exp = node.args
-            step = ("Pow", None, (self._emit(base), self._emit(exp)))
-        elif kind in _CALLS:
-            step = ("call", _CALLS[kind], (self._emit(node.args[0]),))
-        elif kind in _RELATIONS:
-            step = ("call2", _RELATIONS[kind], tuple(self._emit(a) for a in node.args))
-        elif kind == "Piecewise":
-            step = ("Piecewise", None, tuple(self._emit(a) for a in node.args))
         else:
-            raise TypeError(f"cannot evaluate a {kind} numerically")
+            ids = tuple(self._emit(a) for a in node.args)
+            # a constant subexpression (cos(3/10), sqrt(2) …) is folded; its parts are
+            # known constant from their steps, without walking the subtree again
+            if all(self._is_constant(i) for i in ids):
+                step = ("const", float(node), ())
+            elif kind in ("Add", "Mul", "Pow"):
+                step = (kind, None, ids)
+            elif kind in _CALLS:
+                step = ("call", _CALLS[kind], ids[:1])
+            elif kind in _RELATIONS:
+                step = ("call2", _RELATIONS[kind], ids)
+            elif kind == "Piecewise":
+                step = ("Piecewise", None, ids)
+            else:
+                raise TypeError(f"cannot evaluate a {kind} numerically")
         self.steps.append(step)
         index = self.n_args + len(self.steps) - 1
         self.slots[node] = index
         return index
+
+    def _is_constant(self, index: int) -> bool:
+        return index >= self.n_args and self.steps[index - self.n_args][0] == "const"
 
     def __call__(self, values: np.ndarray) -> np.ndarray:
         """*values* of shape (states, args) → outputs of shape (states, outputs)."""
