@@ -73,10 +73,40 @@ _RELATIONAL_OPS = {sp.StrictLessThan: "<", sp.LessThan: "<=", sp.StrictGreaterTh
                    sp.GreaterThan: ">=", sp.Equality: "==", sp.Unequality: "!="}
 
 
-def _scan(expr: sp.Basic, where: str) -> frozenset:
-    """Symbols of *expr*, walking its DAG once; raise on an unsupported node."""
-    seen: set[int] = set()
-    symbols: set[sp.Symbol] = set()
+_LEAF, _PASS, _NUMBER, _WALK = range(4)
+_KINDS: dict[type, int] = {}
+
+
+def _kind(cls: type) -> int | None:
+    """How :func:`_scan` treats nodes of class *cls* (None: unsupported); cached per class."""
+    got = _KINDS.get(cls)
+    if got is None:
+        if issubclass(cls, sp.Symbol):
+            got = _LEAF
+        elif issubclass(cls, sp.Number):
+            got = _NUMBER
+        elif issubclass(cls, (sp.NumberSymbol, BooleanTrue, BooleanFalse)):
+            got = _PASS
+        elif issubclass(cls, (sp.Add, sp.Mul, sp.Pow, sp.Piecewise, sp.functions.elementary
+                              .piecewise.ExprCondPair, And, Or, Not)) \
+                or cls in _RELATIONAL_OPS or cls in FUNCTION_NAMES:
+            got = _WALK
+        else:
+            return None
+        _KINDS[cls] = got
+    return got
+
+
+def _scan(expr: sp.Basic, where: str, seen: set[int] | None = None,
+          symbols: set | None = None) -> frozenset:
+    """Symbols of *expr*, walking its DAG once; raise on an unsupported node.
+
+    With *seen* (ids of nodes already walked) and *symbols* shared between calls,
+    the expressions of a whole matrix are walked as one DAG (each shared subtree
+    once) and *symbols* collects their union.
+    """
+    seen = set() if seen is None else seen
+    symbols = set() if symbols is None else symbols
     stack = [expr]
     while stack:
         node = stack.pop()
@@ -84,24 +114,19 @@ def _scan(expr: sp.Basic, where: str) -> frozenset:
         if key in seen:
             continue
         seen.add(key)
-        if isinstance(node, sp.Symbol):
+        kind = _kind(type(node))
+        if kind == _WALK:
+            stack.extend(node.args)
+        elif kind == _LEAF:
             symbols.add(node)
-            continue
-        if node.is_Number:
+        elif kind == _NUMBER:
             if node in (sp.nan, sp.zoo, sp.oo, -sp.oo):
                 raise ProgramError(f"{where}: the non-finite number {node} cannot be emitted")
-            continue
-        if isinstance(node, sp.NumberSymbol) or isinstance(node, (BooleanTrue, BooleanFalse)):
-            continue
-        if isinstance(node, (sp.Add, sp.Mul, sp.Pow, sp.Piecewise, sp.functions.elementary
-                             .piecewise.ExprCondPair, And, Or, Not)) \
-                or type(node) in _RELATIONAL_OPS or type(node) in FUNCTION_NAMES:
-            stack.extend(node.args)
-            continue
-        raise ProgramError(
-            f"{where}: unsupported expression node {type(node).__name__} ({node}); "
-            "a Program may contain numbers, symbols, +, *, **, Piecewise and the functions "
-            + ", ".join(sorted({f.__name__ for f in FUNCTION_NAMES})))
+        elif kind is None:
+            raise ProgramError(
+                f"{where}: unsupported expression node {type(node).__name__} ({node}); "
+                "a Program may contain numbers, symbols, +, *, **, Piecewise and the functions "
+                + ", ".join(sorted({f.__name__ for f in FUNCTION_NAMES})))
     return frozenset(symbols)
 
 
@@ -303,15 +328,20 @@ class Program:
         for name, value in self.outputs.items():
             _identifier(name, "output")
             matrix = _as_matrix(value, f"output {name}")
+            # one walk over the matrix's DAG (its entries share subtrees)
+            seen: set[int] = set()
             used_all: set = set()
             for i in range(matrix.rows):
                 for j in range(matrix.cols):
-                    where = f"output {name}[{i}, {j}]"
-                    used = _scan(matrix[i, j], where)
-                    missing = used - known
-                    if missing:
-                        raise ProgramError(self._missing_message(where, missing, None, names))
-                    used_all |= used
+                    _scan(matrix[i, j], f"output {name}[{i}, {j}]", seen, used_all)
+            if used_all - known:        # find the first entry at fault, for the message
+                for i in range(matrix.rows):
+                    for j in range(matrix.cols):
+                        where = f"output {name}[{i}, {j}]"
+                        missing = _scan(matrix[i, j], where) - known
+                        if missing:
+                            raise ProgramError(self._missing_message(where, missing, None,
+                                                                     names))
             outputs[name] = matrix
             output_sets.append(frozenset(used_all))
 
