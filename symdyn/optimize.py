@@ -63,7 +63,7 @@ from sympy.polys.rings import PolyRing
 from .model import Dynamics, joint_symbols
 from .opcount import OpCount, count_ops
 from .program import Program, ProgramError, dag_nodes, substitute
-from .simplify import cse_program, trig_atoms_to_symbols
+from .simplify import cse_program, iter_cse_trials, trig_atoms_to_symbols
 from .spec import RobotSpec, load_robot
 from .trigcost import weighted_cost
 
@@ -1099,7 +1099,8 @@ def _matrix_of(dyn: Dynamics, output: str) -> sp.Matrix:
 def route_candidates(robot: RobotSpec | str, dynamics=None, *,
                      outputs: Iterable[str] = OUTPUTS, angle_sums: str = ANGLE_SUMS,
                      passes: bool = False, cse_routes: bool = True,
-                     cse_backends: Iterable[str] = CSE_BACKENDS) -> dict[str, list[Route]]:
+                     cse_backends: Iterable[str] = CSE_BACKENDS, prune: bool = True
+                     ) -> dict[str, list[Route]]:
     """Every route tried for each output, with its Program, count and time.
 
     Parameters
@@ -1120,6 +1121,14 @@ def route_candidates(robot: RobotSpec | str, dynamics=None, *,
         Include plain CSE of each method's matrices.
     cse_backends : iterable of str
         Backends of the plain CSE routes.
+    prune : bool
+        Skip the routes that cannot win by the two cost rules below (False builds
+        everything, for measuring the rules): sympy's CSE of a matrix whose
+        symengine CSE costs more than :data:`SYMPY_CSE_MARGIN` times the best
+        route built so far, and the closed form of ``C`` when that of ``M`` went
+        over its budget (:data:`CLOSED_FORM_TERMS_PER_OP`): C's expansion holds
+        the derivatives of M's expanded entries by every joint angle (its
+        Christoffel symbols), so it is larger still.
 
     Returns
     -------
@@ -1142,6 +1151,7 @@ def route_candidates(robot: RobotSpec | str, dynamics=None, *,
     inputs = _inputs_of(robot)
     qd = list(joint_symbols(robot.n)[1])
     result: dict[str, list[Route]] = {}
+    too_large: dict[str, str] = {}       # outputs whose closed form went over budget
     for output in outputs:
         routes: list[Route] = []
         if output == "tau":
@@ -1163,21 +1173,27 @@ def route_candidates(robot: RobotSpec | str, dynamics=None, *,
                 inputs, {"F": friction}, backend="sympy")))
         cse_list: list[Route] = []
         if output in ("M", "C", "G", "tau") and cse_routes:
-            for method, dyn in models.items():
-                matrix = _matrix_of(dyn, output)
-                backends = cse_backends_for(matrix, cse_backends)
-                cse_list.append(_timed(output, f"cse:{method}", lambda m=matrix, b=backends:
-                                       _finish_trig(_best_cse(inputs, {output: m}, b), (),
-                                                    angle_sums)))
+            cse_list = _cse_routes(output, models, inputs, tuple(cse_backends), angle_sums,
+                                   routes, margin=SYMPY_CSE_MARGIN if prune else None)
         if output in ("M", "C", "G"):
             method, dyn = closed_from
-            matrix = _matrix_of(dyn, output)
-            budget = closed_form_budget(routes + cse_list)
-            routes.append(_timed(output, f"closed_form:{method}", lambda m=matrix:
-                                 closed_form_program(
-                                     inputs, {output: m}, robot,
-                                     linear_in=qd if output == "C" else (),
-                                     angle_sums=angle_sums, max_terms=budget)))
+            name = f"closed_form:{method}"
+            if prune and output == "C" and "M" in too_large:
+                routes.append(Route(output, name, None, None, 0.0,
+                                    "not built: the closed form of M " + too_large["M"]))
+            else:
+                matrix = _matrix_of(dyn, output)
+                budget = closed_form_budget(routes + cse_list)
+
+                def closed(m=matrix, budget=budget):
+                    try:
+                        return closed_form_program(
+                            inputs, {output: m}, robot, linear_in=qd if output == "C" else (),
+                            angle_sums=angle_sums, max_terms=budget)
+                    except TooLarge as exc:
+                        too_large[output] = str(exc)
+                        raise
+                routes.append(_timed(output, name, closed))
         result[output] = routes + cse_list
     return result
 
@@ -1221,6 +1237,79 @@ def closed_form_budget(routes: Iterable[Route]) -> int | None:
     if not totals:
         return None
     return max(CLOSED_FORM_MIN_TERMS, CLOSED_FORM_TERMS_PER_OP * min(totals))
+
+
+#: sympy's CSE (the slower backend) is run on a method's matrix only when symengine's
+#: result costs at most this many times the cheapest route already built for that
+#: output (symengine's CSE of every method included): sympy's was never cheaper than
+#: symengine's by more than a factor 0.82 on the bundled robots (measured by
+#: ``benchmarks/routes.py --backends``; polar's C), so a symengine result above
+#: 1.5 times the best cannot lead to the winner.
+SYMPY_CSE_MARGIN = 1.5
+
+
+def _cse_routes(output: str, models: Mapping[str, Dynamics], inputs, backends: tuple,
+                angle_sums: str, built: list[Route], margin: float | None = SYMPY_CSE_MARGIN
+                ) -> list[Route]:
+    """The plain-CSE route of each derivation of *output*.
+
+    symengine's CSE runs first on every method's matrix; the other backends run
+    on a matrix only when that result is within *margin* times the
+    cheapest of *built* and of those results (None: always) (a cost rule: deterministic). Per
+    method the cheapest backend is kept (ties: the earlier of *backends*).
+    """
+    first = ("symengine",) if "symengine" in backends else ()
+    staged = []
+    for method, dyn in models.items():
+        start = time.perf_counter()
+        name = f"cse:{method}"
+        try:
+            matrix = _matrix_of(dyn, output)
+            chosen = cse_backends_for(matrix, backends)
+            runs = iter_cse_trials(inputs, {output: matrix},
+                                   backends=[b for b in first if b in chosen]
+                                   + [b for b in chosen if b not in first])
+            trials = [next(runs)] if first and first[0] in chosen else list(runs)
+            usable = [t for t in trials if t.program is not None]
+            if first and not usable:
+                trials += list(runs)       # symengine could not take it: the others must
+            staged.append([method, name, chosen, runs, trials, start, None])
+        except (ValueError, ProgramError) as exc:
+            staged.append([method, name, (), None, [], start, str(exc)])
+        staged[-1][5] = time.perf_counter() - start
+
+    def finished(trials, chosen):
+        usable = [t for t in trials if t.program is not None]
+        if not usable:
+            raise ProgramError("no CSE backend could take the expressions")
+        best = min(usable, key=lambda t: (_cost(t.program), chosen.index(t.backend)))
+        return _finish_trig(best.program, (), angle_sums)
+
+    provisional = {}
+    for method, name, chosen, runs, trials, seconds, error in staged:
+        if error is None and any(t.program is not None for t in trials):
+            provisional[method] = _cost(finished(trials, chosen))
+    costs = [weighted_cost(r.ops) for r in built if r.ops is not None] + \
+        list(provisional.values())
+    bound = margin * min(costs) if costs and margin is not None else None
+    routes = []
+    for method, name, chosen, runs, trials, seconds, error in staged:
+        if error is not None:
+            routes.append(Route(output, name, None, None, seconds, error))
+            continue
+        start = time.perf_counter()
+        try:
+            if len(trials) < len(chosen) and (method not in provisional or bound is None
+                                              or provisional[method] <= bound):
+                trials += list(runs)
+            program = finished(trials, chosen)
+        except (ValueError, ProgramError) as exc:
+            routes.append(Route(output, name, None, None,
+                                seconds + time.perf_counter() - start, str(exc)))
+            continue
+        routes.append(Route(output, name, program, count_ops(program),
+                            seconds + time.perf_counter() - start))
+    return routes
 
 
 def _best_cse(inputs, outputs, backends=CSE_BACKENDS) -> Program:

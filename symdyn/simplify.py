@@ -49,7 +49,7 @@ from sympy import default_sort_key
 from .opcount import OpCount, count_ops
 from .program import Program, ProgramError, dag_nodes, substitute
 
-__all__ = ["cse_program", "cse_trials", "CseTrial", "trig_atoms_to_symbols", "BACKENDS",
+__all__ = ["cse_program", "cse_trials", "iter_cse_trials", "CseTrial", "trig_atoms_to_symbols", "BACKENDS",
            "BASIC_LIMIT"]
 
 #: The CSE backends tried by ``backend="auto"``, in tie-breaking order.
@@ -423,19 +423,42 @@ def cse_trials(inputs, outputs=None, *, backends: Iterable[str] = BACKENDS,
     >>> [(t.backend, t.ops.total) for t in trials]
     [('sympy', 4), ('sympy_basic', 4), ('symengine', 4)]
     """
+    return list(iter_cse_trials(inputs, outputs, backends=backends, temp_prefix=temp_prefix,
+                                trig=trig))
+
+
+def iter_cse_trials(inputs, outputs=None, *, backends: Iterable[str] = BACKENDS,
+                    temp_prefix: str = "t", trig: bool = True):
+    """:func:`cse_trials` one backend at a time: the next backend runs only when asked.
+
+    The expressions are prepared (sines, cosines and Piecewise named) once, on the
+    first request, and shared by every backend; a caller that has seen enough
+    (see :func:`symdyn.optimize.route_candidates`) stops asking.
+
+    Yields
+    ------
+    CseTrial
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> x, y = sp.symbols("x y")
+    >>> runs = iter_cse_trials({"x": (x, y)}, {"z": [(x + y) ** 2 * x]},
+    ...                        backends=("symengine", "sympy"))
+    >>> next(runs).backend
+    'symengine'
+    """
     prepared, taken, counter = _prepare(inputs, outputs, trig, temp_prefix)
-    trials = []
     for backend in backends:
         start = time.perf_counter()
         try:
             program = _run_backend(backend, prepared, taken, counter, temp_prefix)
         except _Unsupported as exc:
-            trials.append(CseTrial(backend, None, None, time.perf_counter() - start,
-                                   f"unsupported node {exc}"))
+            yield CseTrial(backend, None, None, time.perf_counter() - start,
+                           f"unsupported node {exc}")
             continue
         seconds = time.perf_counter() - start
-        trials.append(CseTrial(backend, program, count_ops(program), seconds))
-    return trials
+        yield CseTrial(backend, program, count_ops(program), seconds)
 
 
 def cse_program(inputs, outputs=None, *, backend: str = "auto", temp_prefix: str = "t",
