@@ -41,13 +41,13 @@ from __future__ import annotations
 import re
 import time
 from dataclasses import dataclass
-from typing import Iterable
+from typing import Any, Iterable
 
 import sympy as sp
 from sympy import default_sort_key
 
 from .opcount import OpCount, count_ops
-from .program import Program, ProgramError, dag_nodes, substitute
+from .program import Program, ProgramError, dag_nodes, deep_recursion, substitute
 
 __all__ = ["cse_program", "cse_trials", "iter_cse_trials", "CseTrial", "trig_atoms_to_symbols", "BACKENDS",
            "BASIC_LIMIT"]
@@ -330,6 +330,201 @@ def _symengine_cse(exprs: list, symbols: Iterable[sp.Symbol], taken: set[str],
     return pairs, [to_sp(e) for e in reduced]
 
 
+_HOISTED = (sp.sin, sp.cos, sp.Piecewise)
+
+
+def _direct_symengine(program: Program, trig: bool, temp_prefix: str) -> Program | None:
+    """The ``"symengine"`` backend without building the prepared sympy expressions.
+
+    Gives the very Program of ``_prepare`` + ``_run_backend("symengine")``, but the
+    sines/cosines and Piecewise are named while converting to symengine (no sympy
+    node is rebuilt), and inlining, pruning and renaming (``_finish``) are done on
+    symengine's side before converting back, so only the CSE result is built in
+    sympy. None when it does not apply (a prelude to rewrite, an atom temporary):
+    the caller takes the general path.
+    """
+    import symengine as se
+
+    if trig and program.assignments:
+        return None
+    input_set = set(program.input_symbols)
+    outputs = _flat_outputs(program)
+    # one walk (by identity) finds the sines/cosines and the outermost Piecewise
+    found: dict = {}
+    piecewise: dict = {}
+    seen: set[int] = set()
+    stack = list(reversed(outputs))
+    inside = []                             # Piecewise subtrees: trig atoms only
+    while stack:
+        node = stack.pop()
+        if id(node) in seen:
+            continue
+        seen.add(id(node))
+        if isinstance(node, sp.Piecewise):
+            piecewise.setdefault(node, None)
+            inside.append(node)
+            continue
+        if trig and isinstance(node, (sp.sin, sp.cos)):
+            symbols = node.args[0].free_symbols
+            if symbols and symbols <= input_set:
+                found.setdefault(node.args[0], set()).add(type(node))
+                continue
+        stack.extend(reversed(node.args))
+    for node in inside:
+        for atom in dag_nodes(node):
+            if trig and isinstance(atom, (sp.sin, sp.cos)):
+                symbols = atom.args[0].free_symbols
+                if symbols and symbols <= input_set:
+                    found.setdefault(atom.args[0], set()).add(type(atom))
+    # names exactly as trig_atoms_to_symbols and _hoist_piecewise give them
+    taken = _taken_names(program)
+    pairs = []
+    mapping: dict = {}
+    generic = 0
+    for arg in sorted(found, key=default_sort_key):
+        suffix = _trig_suffix(arg)
+        if suffix is None:
+            suffix = f"_x{generic}"
+            generic += 1
+        for func, prefix in ((sp.sin, "s"), (sp.cos, "c")):
+            if func in found[arg]:
+                symbol = sp.Symbol(_fresh(prefix + suffix, taken))
+                pairs.append((symbol, func(arg)))
+                mapping[func(arg)] = symbol
+    prelude = tuple(pairs) + tuple(program.assignments)
+    pattern = re.compile(rf"^{re.escape(temp_prefix)}\d+$")
+    clash = [s.name for s in program.input_symbols if pattern.match(s.name)]
+    if clash:
+        raise ProgramError(f"input {clash[0]!r} looks like a temporary of prefix "
+                           f"{temp_prefix!r}; choose another temp_prefix")
+    counter = [0]
+    memo: dict = {}
+    hoisted = []
+    for node in piecewise:
+        if any(node is not other and node in set(dag_nodes(other)) for other in piecewise):
+            return None                     # nested Piecewise: the general path
+        hoisted.append((sp.Symbol(_next_internal(taken, counter)),
+                        substitute(node, mapping, memo) if mapping else node))
+    known = list(program.input_symbols) + [t for t, _ in prelude] + [t for t, _ in hoisted]
+    forward = {symbol: se.Symbol(f"v{k}") for k, symbol in enumerate(known)}
+    back: dict = {f"v{k}": symbol for k, symbol in enumerate(known)}
+    atoms = {func(arg): forward[symbol] for (symbol, _), (func, arg) in
+             zip(pairs, ((type(e), e.args[0]) for _, e in pairs))}
+    atoms.update({node: forward[t] for node, (t, _) in zip(piecewise, hoisted)})
+
+    converted: dict[int, Any] = {}
+
+    def to_se(node):
+        got = converted.get(id(node))
+        if got is not None:
+            return got
+        if type(node) in _HOISTED and node in atoms:
+            got = atoms[node]
+        elif isinstance(node, sp.Symbol):
+            got = forward[node]
+        elif node.is_Integer:
+            got = se.Integer(int(node))
+        elif node.is_Rational:
+            got = se.Rational(int(node.p), int(node.q))
+        elif node.is_Float:
+            got = se.sympify(node)
+        elif node is sp.pi:
+            got = se.pi
+        elif node is sp.E:
+            got = se.E
+        elif isinstance(node, sp.Add):
+            got = se.Add(*[to_se(a) for a in node.args])
+        elif isinstance(node, sp.Mul):
+            got = se.Mul(*[to_se(a) for a in node.args])
+        elif isinstance(node, sp.Pow):
+            got = se.Pow(to_se(node.base), to_se(node.exp))
+        elif type(node) in _SE_FUNCS:
+            got = getattr(se, _SE_FUNCS[type(node)])(*[to_se(a) for a in node.args])
+        else:
+            raise _Unsupported(type(node).__name__)
+        converted[id(node)] = got
+        return got
+
+    with deep_recursion():
+        se_exprs = [to_se(e) for e in outputs]
+    replacements, reduced = se.cse(se_exprs)
+    if any(not expr.args for _, expr in replacements):
+        return None                         # an atom temporary: _finish inlines it
+    for target, _ in replacements:
+        if str(target) in back:
+            raise _Unsupported("symengine reused an input name for a temporary")
+    # liveness (prune), backwards from the outputs
+    needed: set = set()
+    for expr in reduced:
+        needed |= expr.free_symbols
+    live = [False] * len(replacements)
+    for k in range(len(replacements) - 1, -1, -1):
+        if replacements[k][0] in needed:
+            live[k] = True
+            needed |= replacements[k][1].free_symbols
+    hoisted_live = [False] * len(hoisted)
+    prelude_live = [False] * len(prelude)
+    for flags, pairs_ in ((hoisted_live, hoisted), (prelude_live, prelude)):
+        for k in range(len(pairs_) - 1, -1, -1):
+            target, expr = pairs_[k]
+            if forward[target] in needed:
+                flags[k] = True
+                needed |= {forward[s] for s in expr.free_symbols if s in forward}
+    # prune, then name the CSE temporaries t0, t1, … in execution order (as _finish)
+    names = {s.name for s in program.input_symbols} | \
+        {t.name for (t, _), alive in zip(prelude, prelude_live) if alive}
+    number = 0
+
+    def next_name():
+        nonlocal number
+        while f"{temp_prefix}{number}" in names:
+            number += 1
+        number += 1
+        return sp.Symbol(f"{temp_prefix}{number - 1}")
+
+    assignments = [pair for pair, alive in zip(prelude, prelude_live) if alive]
+    for (target, expr), alive in zip(hoisted, hoisted_live):
+        if alive:
+            renamed = next_name()
+            back[str(forward[target])] = renamed
+            assignments.append((renamed, expr))
+    for (target, _), alive in zip(replacements, live):
+        if alive:
+            back[str(target)] = next_name()
+
+    memo_back: dict = {}
+
+    def to_sp(node):
+        got = memo_back.get(node)
+        if got is not None:
+            return got
+        kind = type(node).__name__
+        if kind == "Symbol":
+            got = back[str(node)]
+        elif node.is_Number or not node.args:
+            got = sp.sympify(node)
+            if kind == "RealDouble":
+                got = sp.Float(float(node))
+        elif kind == "Add":
+            got = sp.Add(*[to_sp(a) for a in node.args])
+        elif kind == "Mul":
+            got = sp.Mul(*[to_sp(a) for a in node.args])
+        elif kind == "Pow":
+            got = sp.Pow(*[to_sp(a) for a in node.args])
+        elif kind in _SP_FUNCS:
+            got = _SP_FUNCS[kind](*[to_sp(a) for a in node.args])
+        else:
+            raise _Unsupported(kind)
+        memo_back[node] = got
+        return got
+
+    with deep_recursion():
+        assignments += [(back[str(t)], to_sp(e))
+                        for (t, e), alive in zip(replacements, live) if alive]
+        flat = [to_sp(e) for e in reduced]
+    return Program(program.inputs, tuple(assignments), _rebuild_outputs(program, flat))
+
+
 # ------------------------------------------------------------------ the driver
 @dataclass(frozen=True)
 class CseTrial:
@@ -448,11 +643,17 @@ def iter_cse_trials(inputs, outputs=None, *, backends: Iterable[str] = BACKENDS,
     >>> next(runs).backend
     'symengine'
     """
-    prepared, taken, counter = _prepare(inputs, outputs, trig, temp_prefix)
+    raw = _program_of(inputs, outputs)
+    prepared = None
     for backend in backends:
         start = time.perf_counter()
         try:
-            program = _run_backend(backend, prepared, taken, counter, temp_prefix)
+            program = _direct_symengine(raw, trig, temp_prefix) if backend == "symengine" \
+                else None
+            if program is None:
+                if prepared is None:
+                    prepared = _prepare(raw, None, trig, temp_prefix)
+                program = _run_backend(backend, *prepared, temp_prefix)
         except _Unsupported as exc:
             yield CseTrial(backend, None, None, time.perf_counter() - start,
                            f"unsupported node {exc}")
