@@ -1307,8 +1307,11 @@ def _cse_routes(output: str, models: Mapping[str, Dynamics], inputs, backends: t
             routes.append(Route(output, name, None, None,
                                 seconds + time.perf_counter() - start, str(exc)))
             continue
+        skipped = [b for b in chosen if b not in {t.backend for t in trials}]
+        note = (f"{', '.join(skipped)} CSE not tried: symengine's costs more than "
+                f"{margin} times the best route") if skipped else ""
         routes.append(Route(output, name, program, count_ops(program),
-                            seconds + time.perf_counter() - start))
+                            seconds + time.perf_counter() - start, note))
     return routes
 
 

@@ -282,3 +282,43 @@ def test_solve_cost_grows_like_n_cubed():
     assert small.div == 2 and large.div == 6
     assert large.mul > 10 * small.mul
     assert solve_cost(3, "cholesky").calls["sqrt"] == 3
+
+
+# ------------------------------------------------------------------ pruning rules
+def _choices(candidates):
+    return {out: (cheapest_route(routes).name, count_ops(cheapest_route(routes).program))
+            for out, routes in candidates.items()}
+
+
+@pytest.fixture(scope="module")
+def polar_models():
+    robot = _load("polar")
+    return robot, {method: symdyn.derive(robot, method) for method in METHODS}
+
+
+def test_pruning_keeps_the_unpruned_choice(polar_models):
+    robot, models = polar_models
+    pruned = route_candidates(robot, models)
+    full = route_candidates(robot, models, prune=False)
+    assert _choices(pruned) == _choices(full)
+    # the sympy-margin rule did skip work here (e.g. tau: symengine's CSE of the
+    # Lagrange form costs more than 1.5 times the newton_euler_program built first)
+    notes = [r.note for routes in pruned.values() for r in routes]
+    assert any("sympy CSE not tried" in note for note in notes)
+    assert not any("not tried" in r.note for routes in full.values() for r in routes)
+
+
+def test_c_closed_form_skipped_when_m_goes_over_budget(polar_models, monkeypatch):
+    import symdyn.optimize as optimize
+    robot, models = polar_models
+    monkeypatch.setattr(optimize, "CLOSED_FORM_MIN_TERMS", 0)
+    monkeypatch.setattr(optimize, "CLOSED_FORM_TERMS_PER_OP", 0.05)
+    pruned = route_candidates(robot, models, outputs=("M", "C"))
+    full = route_candidates(robot, models, outputs=("M", "C"), prune=False)
+    closed = {out: next(r for r in routes if r.name.startswith("closed_form"))
+              for out, routes in pruned.items()}
+    assert closed["M"].program is None and "exceeds" in closed["M"].note
+    assert closed["C"].program is None and closed["C"].note.startswith("not built")
+    unpruned_c = next(r for r in full["C"] if r.name.startswith("closed_form"))
+    assert unpruned_c.program is None and "exceeds" in unpruned_c.note
+    assert _choices(pruned) == _choices(full)

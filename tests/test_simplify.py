@@ -253,3 +253,28 @@ def test_outputs_without_common_subexpressions():
     program = cse_program({"v": (x, y)}, {"o": [x + y, 0, x]})
     assert program.assignments == ()
     assert np.array_equal(program.evaluate({x: 1.0, y: 2.0})["o"].ravel(), [3.0, 0.0, 1.0])
+
+
+# ------------------------------------------------------------ the direct symengine path
+def test_direct_symengine_path_equals_the_general_one():
+    """The direct path (no sympy rebuild) gives the general path's operation count and values."""
+    from symdyn.simplify import _direct_symengine, _prepare, _program_of, _run_backend
+    inputs, outputs = arm(3, symbolic=False)
+    q1 = inputs["q"][0]
+    s9 = sp.Symbol("s9")
+    prelude = Program(inputs, [(s9, sp.sin(q1))], {"y": [(s9 + inputs["qd"][0]) ** 2 * s9,
+                                                         (s9 + inputs["qd"][0]) ** 2]})
+    cases = [(_program_of(inputs, {k: outputs[k]}), True) for k in ("M", "C", "tau")]
+    cases.append((prelude, False))
+    for raw, trig in cases:
+        direct = _direct_symengine(raw, trig, "t")
+        general = _run_backend("symengine", *_prepare(raw, None, trig, "t"), "t")
+        assert direct is not None
+        assert count_ops(direct) == count_ops(general)
+        assert {t for t, _ in direct.assignments if not t.name.startswith("t")} == \
+            {t for t, _ in general.assignments if not t.name.startswith("t")}
+        assert max_relative_difference(direct, general,
+                                       random_points(raw, count=6, zero_rates=True)) \
+            <= mpmath.mpf("1e-25")
+    with_pieces = _direct_symengine(cases[2][0], True, "t")
+    assert sum(isinstance(v, sp.Piecewise) for _, v in with_pieces.assignments) == 3
