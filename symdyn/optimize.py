@@ -63,7 +63,7 @@ from sympy.polys.rings import PolyRing
 from .model import Dynamics, joint_symbols
 from .opcount import OpCount, count_ops
 from .program import Program, ProgramError, dag_nodes, substitute
-from .simplify import cse_program, iter_cse_trials, trig_atoms_to_symbols
+from .simplify import cse_program, iter_cse_trials, trig_atoms_to_symbols, trig_names
 from .spec import RobotSpec, load_robot
 from .trigcost import weighted_cost
 
@@ -355,11 +355,14 @@ class TrigRing:
 
     # ------------------------------------------------------------ conversion
     def to_poly(self, expr: sp.Expr, env: Mapping | None = None, memo: dict | None = None,
-                reduce: bool = False, max_terms: int | None = None):
+                reduce: bool = False, max_terms: int | None = None,
+                atoms: Mapping | None = None):
         """The polynomial of *expr*; *env* maps further symbols to polynomials.
 
         With *reduce*, every product is reduced by the identities as it is formed
-        (keeps the polynomials of deeply nested expressions small).
+        (keeps the polynomials of deeply nested expressions small). *atoms* maps
+        sines and cosines of *expr* to their generators (as if they had been
+        substituted, without rebuilding *expr*).
 
         Raises
         ------
@@ -372,6 +375,7 @@ class TrigRing:
         ring, domain = self.ring, self.domain
         gens = dict(zip(self.gens, ring.gens))
         constants = self.constants
+        atoms = atoms or {}
 
         def constant(node):
             if node.is_Rational and domain == QQ:
@@ -385,7 +389,9 @@ class TrigRing:
             got = memo.get(node)
             if got is not None:
                 return got
-            if node.is_Add:
+            if atoms and type(node) in (sp.sin, sp.cos) and node in atoms:
+                got = gens[atoms[node]]
+            elif node.is_Add:
                 got = ring.zero
                 for arg in node.args:
                     got = got + walk(arg)
@@ -527,17 +533,27 @@ class TrigRing:
         return self.gens[best] * self._horner(inner) + self._horner(rest)
 
 
-def _constant_atoms(exprs) -> dict[sp.Expr, sp.Symbol]:
+def _constant_atoms(exprs, skip: Mapping | None = None) -> dict[sp.Expr, sp.Symbol]:
     """Irrational constants (``pi``, ``sqrt(2)``, ``cos(7/20)``, floats) of *exprs*, each
-    with a generator symbol: arithmetic over sympy's EX domain is very slow."""
+    with a generator symbol: arithmetic over sympy's EX domain is very slow. Nodes in
+    *skip* (sines and cosines named elsewhere) are not looked into."""
     found = {}
-    for expr in exprs:
-        for node in dag_nodes(sp.sympify(expr)):
-            if node.is_Rational or node.is_Symbol or node.free_symbols:
-                continue
-            if isinstance(node, (sp.NumberSymbol, sp.Float)) or node.is_Pow \
-                    or isinstance(node, sp.Function):
-                found[node] = None
+    skip = skip or {}
+    seen: set[int] = set()
+    stack = [sp.sympify(e) for e in exprs]
+    while stack:                    # one walk (by identity) over all of them
+        node = stack.pop()
+        if id(node) in seen:
+            continue
+        seen.add(id(node))
+        if skip and type(node) in (sp.sin, sp.cos) and node in skip:
+            continue
+        stack.extend(node.args)
+        if node.is_Rational or node.is_Symbol or node.free_symbols:
+            continue
+        if isinstance(node, (sp.NumberSymbol, sp.Float)) or node.is_Pow \
+                or isinstance(node, sp.Function):
+            found[node] = None
     return {atom: sp.Symbol(f"_k{k}") for k, atom in
             enumerate(sorted(found, key=default_sort_key))}
 
@@ -547,11 +563,13 @@ class TooLarge(ValueError):
 
 
 def _make_ring(singles, sums, others, pythagoras, exprs, env=None,
-               max_terms: int | None = None) -> tuple[TrigRing, list]:
+               max_terms: int | None = None, atoms: Mapping | None = None
+               ) -> tuple[TrigRing, list]:
     """A ring over QQ (irrational constants as generators; EX if that fails) and the
-    polynomials of *exprs*; :class:`TooLarge` when they hold more than *max_terms* terms."""
+    polynomials of *exprs*; :class:`TooLarge` when they hold more than *max_terms* terms.
+    *atoms*: see :meth:`TrigRing.to_poly`."""
     exprs = list(exprs)
-    constants = _constant_atoms(exprs)
+    constants = _constant_atoms(exprs, atoms)
     for domain in (QQ, EX):
         ring = TrigRing(singles, sums, others, pythagoras, domain,
                         constants if domain == QQ else None)
@@ -559,7 +577,8 @@ def _make_ring(singles, sums, others, pythagoras, exprs, env=None,
             memo: dict = {}
             polys, total = [], 0
             for e in exprs:
-                polys.append(ring.to_poly(e, env, memo, reduce=True, max_terms=max_terms))
+                polys.append(ring.to_poly(e, env, memo, reduce=True, max_terms=max_terms,
+                                          atoms=atoms))
                 total += len(polys[-1])
                 if max_terms is not None and total > max_terms:
                     raise TooLarge(f"the expanded form exceeds {max_terms} terms")
@@ -943,8 +962,12 @@ def closed_form_program(inputs: Mapping, outputs: Mapping, robot: RobotSpec | No
     ValueError
         If the outputs are not polynomial in the sines, cosines and inputs.
     """
-    prepared = trig_atoms_to_symbols(Program(inputs, (), outputs))
-    entries = [e for m in prepared.outputs.values() for e in m]
+    # the sines and cosines are named, not substituted: to_poly maps them to generators
+    raw = Program(inputs, (), outputs)
+    pairs, atoms = trig_names(raw)
+    prepared = Program(inputs, pairs, raw.outputs if not pairs else
+                       {n: sp.zeros(*m.shape) for n, m in raw.outputs.items()})
+    entries = [e for m in raw.outputs.values() for e in m]
     linear_in = list(linear_in)
     best = None
     use_sums = angle_sums != "none" and robot is not None
@@ -952,7 +975,8 @@ def closed_form_program(inputs: Mapping, outputs: Mapping, robot: RobotSpec | No
     trig_assignments = tuple(prepared.assignments) + tuple(new)
     others = list(prepared.input_symbols)
     # one conversion (the expensive step), reduced by c² + s² = 1 as it goes
-    base, base_polys = _make_ring(singles, [], others, "c", entries, max_terms=max_terms)
+    base, base_polys = _make_ring(singles, [], others, "c", entries, max_terms=max_terms,
+                                  atoms=atoms)
     variants = [(s, p) for s in ([True, False] if sum_angles else [False]) for p in ("c", "s")]
     for sums, pythagoras in variants:
         ring = TrigRing(singles, sum_angles if sums else [], others, pythagoras, base.domain,

@@ -49,7 +49,8 @@ from sympy import default_sort_key
 from .opcount import OpCount, count_ops
 from .program import Program, ProgramError, dag_nodes, deep_recursion, substitute
 
-__all__ = ["cse_program", "cse_trials", "iter_cse_trials", "CseTrial", "trig_atoms_to_symbols", "BACKENDS",
+__all__ = ["cse_program", "cse_trials", "iter_cse_trials", "CseTrial", "trig_atoms_to_symbols",
+           "trig_names", "BACKENDS",
            "BASIC_LIMIT"]
 
 #: The CSE backends tried by ``backend="auto"``, in tie-breaking order.
@@ -145,17 +146,46 @@ def trig_atoms_to_symbols(inputs, outputs=None, *, sin_prefix: str = "s",
     c23*s1 + s1**2
     """
     program = _program_of(inputs, outputs)
+    pairs, mapping = trig_names(program, sin_prefix=sin_prefix, cos_prefix=cos_prefix)
+    if not pairs:
+        return program
+    memo: dict = {}
+    assignments = tuple(pairs) + tuple((t, substitute(e, mapping, memo))
+                                       for t, e in program.assignments)
+    outputs = {n: substitute(m, mapping, memo) for n, m in program.outputs.items()}
+    return Program(program.inputs, assignments, outputs)
+
+
+def trig_names(program: Program, *, sin_prefix: str = "s", cos_prefix: str = "c"):
+    """The assignments :func:`trig_atoms_to_symbols` adds, without rewriting anything.
+
+    Returns
+    -------
+    pairs : tuple of (Symbol, sin or cos)
+        The named sines and cosines, sorted by argument, sine before cosine.
+    mapping : dict
+        Each ``sin(arg)``/``cos(arg)`` to its symbol.
+
+    Examples
+    --------
+    >>> q1 = sp.Symbol("q1")
+    >>> trig_names(Program({"q": (q1,)}, (), {"y": sp.cos(q1) + sp.sin(3)}))[0]
+    ((c1, cos(q1)),)
+    """
     input_set = set(program.input_symbols)
     found: dict = {}
-    for expr in _all_expressions(program):
-        for atom in dag_nodes(expr):
-            if not isinstance(atom, (sp.sin, sp.cos)):
-                continue
-            symbols = atom.args[0].free_symbols
+    seen: set[int] = set()                  # one walk (by identity) over every expression
+    stack = list(_all_expressions(program))
+    while stack:
+        node = stack.pop()
+        if id(node) in seen:
+            continue
+        seen.add(id(node))
+        if isinstance(node, (sp.sin, sp.cos)):
+            symbols = node.args[0].free_symbols
             if symbols and symbols <= input_set:
-                found.setdefault(atom.args[0], set()).add(type(atom))
-    if not found:
-        return program
+                found.setdefault(node.args[0], set()).add(type(node))
+        stack.extend(node.args)
     taken = _taken_names(program)
     generic = 0
     pairs = []
@@ -170,11 +200,7 @@ def trig_atoms_to_symbols(inputs, outputs=None, *, sin_prefix: str = "s",
                 symbol = sp.Symbol(_fresh(prefix + suffix, taken))
                 pairs.append((symbol, func(arg)))
                 mapping[func(arg)] = symbol
-    memo: dict = {}
-    assignments = tuple(pairs) + tuple((t, substitute(e, mapping, memo))
-                                       for t, e in program.assignments)
-    outputs = {n: substitute(m, mapping, memo) for n, m in program.outputs.items()}
-    return Program(program.inputs, assignments, outputs)
+    return tuple(pairs), mapping
 
 
 def _all_expressions(program: Program):
@@ -347,14 +373,11 @@ def _direct_symengine(program: Program, trig: bool, temp_prefix: str) -> Program
 
     if trig and program.assignments:
         return None
-    input_set = set(program.input_symbols)
     outputs = _flat_outputs(program)
-    # one walk (by identity) finds the sines/cosines and the outermost Piecewise
-    found: dict = {}
+    # one walk (by identity) finds the outermost Piecewise
     piecewise: dict = {}
     seen: set[int] = set()
     stack = list(reversed(outputs))
-    inside = []                             # Piecewise subtrees: trig atoms only
     while stack:
         node = stack.pop()
         if id(node) in seen:
@@ -362,35 +385,11 @@ def _direct_symengine(program: Program, trig: bool, temp_prefix: str) -> Program
         seen.add(id(node))
         if isinstance(node, sp.Piecewise):
             piecewise.setdefault(node, None)
-            inside.append(node)
             continue
-        if trig and isinstance(node, (sp.sin, sp.cos)):
-            symbols = node.args[0].free_symbols
-            if symbols and symbols <= input_set:
-                found.setdefault(node.args[0], set()).add(type(node))
-                continue
         stack.extend(reversed(node.args))
-    for node in inside:
-        for atom in dag_nodes(node):
-            if trig and isinstance(atom, (sp.sin, sp.cos)):
-                symbols = atom.args[0].free_symbols
-                if symbols and symbols <= input_set:
-                    found.setdefault(atom.args[0], set()).add(type(atom))
     # names exactly as trig_atoms_to_symbols and _hoist_piecewise give them
-    taken = _taken_names(program)
-    pairs = []
-    mapping: dict = {}
-    generic = 0
-    for arg in sorted(found, key=default_sort_key):
-        suffix = _trig_suffix(arg)
-        if suffix is None:
-            suffix = f"_x{generic}"
-            generic += 1
-        for func, prefix in ((sp.sin, "s"), (sp.cos, "c")):
-            if func in found[arg]:
-                symbol = sp.Symbol(_fresh(prefix + suffix, taken))
-                pairs.append((symbol, func(arg)))
-                mapping[func(arg)] = symbol
+    pairs, mapping = trig_names(program) if trig else ((), {})
+    taken = _taken_names(program) | {t.name for t, _ in pairs}
     prelude = tuple(pairs) + tuple(program.assignments)
     pattern = re.compile(rf"^{re.escape(temp_prefix)}\d+$")
     clash = [s.name for s in program.input_symbols if pattern.match(s.name)]
