@@ -1265,11 +1265,12 @@ def closed_form_budget(routes: Iterable[Route]) -> int | None:
 
 #: sympy's CSE (the slower backend) is run on a method's matrix only when symengine's
 #: result costs at most this many times the cheapest route already built for that
-#: output (symengine's CSE of every method included): sympy's was never cheaper than
-#: symengine's by more than a factor 0.82 on the bundled robots (measured by
-#: ``benchmarks/routes.py --backends``; polar's C), so a symengine result above
-#: 1.5 times the best cannot lead to the winner.
-SYMPY_CSE_MARGIN = 1.5
+#: output (symengine's CSE of every method included). Measured by
+#: ``benchmarks/routes.py --backends`` on the 16 bundled robots (M, C, G, tau of all
+#: three methods): sympy's result was never below 0.822 times symengine's (polar's
+#: Lagrange C, 74 against 90; 0.92–0.99 on the larger arms), so a symengine result
+#: above 1/0.822 = 1.22 times the best cannot lead to the winner; 1.25 keeps a margin.
+SYMPY_CSE_MARGIN = 1.25
 
 
 def _cse_routes(output: str, models: Mapping[str, Dynamics], inputs, backends: tuple,

@@ -302,7 +302,7 @@ def test_pruning_keeps_the_unpruned_choice(polar_models):
     full = route_candidates(robot, models, prune=False)
     assert _choices(pruned) == _choices(full)
     # the sympy-margin rule did skip work here (e.g. tau: symengine's CSE of the
-    # Lagrange form costs more than 1.5 times the newton_euler_program built first)
+    # Lagrange form costs more than 1.25 times the newton_euler_program built first)
     notes = [r.note for routes in pruned.values() for r in routes]
     assert any("sympy CSE not tried" in note for note in notes)
     assert not any("not tried" in r.note for routes in full.values() for r in routes)
