@@ -1266,9 +1266,10 @@ def closed_form_budget(routes: Iterable[Route]) -> int | None:
 #: sympy's CSE (the slower backend) is run on a method's matrix only when symengine's
 #: result costs at most this many times the cheapest route already built for that
 #: output (symengine's CSE of every method included). Measured by
-#: ``benchmarks/routes.py --backends`` on the 16 bundled robots (M, C, G, tau of all
-#: three methods): sympy's result was never below 0.822 times symengine's (polar's
-#: Lagrange C, 74 against 90; 0.92–0.99 on the larger arms), so a symengine result
+#: ``benchmarks/routes.py --backends`` on the bundled robots up to six joints (M, C, G,
+#: tau of all three methods, 168 pairs): sympy's result was never below 0.822 times
+#: symengine's (polar's Lagrange C, 74 against 90; 0.92–0.99 on the larger arms; on
+#: the Panda's Lagrange C and tau sympy's is the larger), so a symengine result
 #: above 1/0.822 = 1.22 times the best cannot lead to the winner; 1.25 keeps a margin.
 SYMPY_CSE_MARGIN = 1.25
 
