@@ -1280,9 +1280,10 @@ def _cse_routes(output: str, models: Mapping[str, Dynamics], inputs, backends: t
     """The plain-CSE route of each derivation of *output*.
 
     symengine's CSE runs first on every method's matrix; the other backends run
-    on a matrix only when that result is within *margin* times the
-    cheapest of *built* and of those results (None: always) (a cost rule: deterministic). Per
-    method the cheapest backend is kept (ties: the earlier of *backends*).
+    on a matrix only when that result costs at most *margin* times the cheapest of
+    *built* and of those results (*margin* None: always). A cost rule, so the choice
+    is deterministic. Per method the cheapest backend is kept (ties: the earlier of
+    *backends*).
     """
     first = ("symengine",) if "symengine" in backends else ()
     staged = []
@@ -1311,10 +1312,11 @@ def _cse_routes(output: str, models: Mapping[str, Dynamics], inputs, backends: t
         best = min(usable, key=lambda t: (_cost(t.program), chosen.index(t.backend)))
         return _finish_trig(best.program, (), angle_sums)
 
-    provisional = {}
+    provisional, done = {}, {}
     for method, name, chosen, runs, trials, seconds, error in staged:
         if error is None and any(t.program is not None for t in trials):
-            provisional[method] = _cost(finished(trials, chosen))
+            done[method] = finished(trials, chosen)
+            provisional[method] = _cost(done[method])
     costs = [weighted_cost(r.ops) for r in built if r.ops is not None] + \
         list(provisional.values())
     bound = margin * min(costs) if costs and margin is not None else None
@@ -1325,10 +1327,13 @@ def _cse_routes(output: str, models: Mapping[str, Dynamics], inputs, backends: t
             continue
         start = time.perf_counter()
         try:
+            program = done.get(method)
             if len(trials) < len(chosen) and (method not in provisional or bound is None
                                               or provisional[method] <= bound):
                 trials += list(runs)
-            program = finished(trials, chosen)
+                program = finished(trials, chosen)
+            elif program is None:
+                program = finished(trials, chosen)
         except (ValueError, ProgramError) as exc:
             routes.append(Route(output, name, None, None,
                                 seconds + time.perf_counter() - start, str(exc)))
