@@ -1204,7 +1204,8 @@ def route_candidates(robot: RobotSpec | str, dynamics=None, *,
             name = f"closed_form:{method}"
             if prune and output == "C" and "M" in too_large:
                 routes.append(Route(output, name, None, None, 0.0,
-                                    "not built: the closed form of M " + too_large["M"]))
+                                    "not built: the closed form of M went over its budget ("
+                                    + too_large["M"] + ")"))
             else:
                 matrix = _matrix_of(dyn, output)
                 budget = closed_form_budget(routes + cse_list)
