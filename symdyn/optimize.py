@@ -63,7 +63,7 @@ from sympy.polys.rings import PolyRing
 from .model import Dynamics, joint_symbols
 from .opcount import OpCount, count_ops
 from .program import Program, ProgramError, dag_nodes, substitute
-from .simplify import cse_program, trig_atoms_to_symbols
+from .simplify import cse_program, iter_cse_trials, trig_atoms_to_symbols, trig_names
 from .spec import RobotSpec, load_robot
 from .trigcost import weighted_cost
 
@@ -355,11 +355,14 @@ class TrigRing:
 
     # ------------------------------------------------------------ conversion
     def to_poly(self, expr: sp.Expr, env: Mapping | None = None, memo: dict | None = None,
-                reduce: bool = False, max_terms: int | None = None):
+                reduce: bool = False, max_terms: int | None = None,
+                atoms: Mapping | None = None):
         """The polynomial of *expr*; *env* maps further symbols to polynomials.
 
         With *reduce*, every product is reduced by the identities as it is formed
-        (keeps the polynomials of deeply nested expressions small).
+        (keeps the polynomials of deeply nested expressions small). *atoms* maps
+        sines and cosines of *expr* to their generators (as if they had been
+        substituted, without rebuilding *expr*).
 
         Raises
         ------
@@ -372,6 +375,7 @@ class TrigRing:
         ring, domain = self.ring, self.domain
         gens = dict(zip(self.gens, ring.gens))
         constants = self.constants
+        atoms = atoms or {}
 
         def constant(node):
             if node.is_Rational and domain == QQ:
@@ -385,7 +389,9 @@ class TrigRing:
             got = memo.get(node)
             if got is not None:
                 return got
-            if node.is_Add:
+            if atoms and type(node) in (sp.sin, sp.cos) and node in atoms:
+                got = gens[atoms[node]]
+            elif node.is_Add:
                 got = ring.zero
                 for arg in node.args:
                     got = got + walk(arg)
@@ -527,17 +533,27 @@ class TrigRing:
         return self.gens[best] * self._horner(inner) + self._horner(rest)
 
 
-def _constant_atoms(exprs) -> dict[sp.Expr, sp.Symbol]:
+def _constant_atoms(exprs, skip: Mapping | None = None) -> dict[sp.Expr, sp.Symbol]:
     """Irrational constants (``pi``, ``sqrt(2)``, ``cos(7/20)``, floats) of *exprs*, each
-    with a generator symbol: arithmetic over sympy's EX domain is very slow."""
+    with a generator symbol: arithmetic over sympy's EX domain is very slow. Nodes in
+    *skip* (sines and cosines named elsewhere) are not looked into."""
     found = {}
-    for expr in exprs:
-        for node in dag_nodes(sp.sympify(expr)):
-            if node.is_Rational or node.is_Symbol or node.free_symbols:
-                continue
-            if isinstance(node, (sp.NumberSymbol, sp.Float)) or node.is_Pow \
-                    or isinstance(node, sp.Function):
-                found[node] = None
+    skip = skip or {}
+    seen: set[int] = set()
+    stack = [sp.sympify(e) for e in exprs]
+    while stack:                    # one walk (by identity) over all of them
+        node = stack.pop()
+        if id(node) in seen:
+            continue
+        seen.add(id(node))
+        if skip and type(node) in (sp.sin, sp.cos) and node in skip:
+            continue
+        stack.extend(node.args)
+        if node.is_Rational or node.is_Symbol or node.free_symbols:
+            continue
+        if isinstance(node, (sp.NumberSymbol, sp.Float)) or node.is_Pow \
+                or isinstance(node, sp.Function):
+            found[node] = None
     return {atom: sp.Symbol(f"_k{k}") for k, atom in
             enumerate(sorted(found, key=default_sort_key))}
 
@@ -547,11 +563,13 @@ class TooLarge(ValueError):
 
 
 def _make_ring(singles, sums, others, pythagoras, exprs, env=None,
-               max_terms: int | None = None) -> tuple[TrigRing, list]:
+               max_terms: int | None = None, atoms: Mapping | None = None
+               ) -> tuple[TrigRing, list]:
     """A ring over QQ (irrational constants as generators; EX if that fails) and the
-    polynomials of *exprs*; :class:`TooLarge` when they hold more than *max_terms* terms."""
+    polynomials of *exprs*; :class:`TooLarge` when they hold more than *max_terms* terms.
+    *atoms*: see :meth:`TrigRing.to_poly`."""
     exprs = list(exprs)
-    constants = _constant_atoms(exprs)
+    constants = _constant_atoms(exprs, atoms)
     for domain in (QQ, EX):
         ring = TrigRing(singles, sums, others, pythagoras, domain,
                         constants if domain == QQ else None)
@@ -559,7 +577,8 @@ def _make_ring(singles, sums, others, pythagoras, exprs, env=None,
             memo: dict = {}
             polys, total = [], 0
             for e in exprs:
-                polys.append(ring.to_poly(e, env, memo, reduce=True, max_terms=max_terms))
+                polys.append(ring.to_poly(e, env, memo, reduce=True, max_terms=max_terms,
+                                          atoms=atoms))
                 total += len(polys[-1])
                 if max_terms is not None and total > max_terms:
                     raise TooLarge(f"the expanded form exceeds {max_terms} terms")
@@ -943,8 +962,12 @@ def closed_form_program(inputs: Mapping, outputs: Mapping, robot: RobotSpec | No
     ValueError
         If the outputs are not polynomial in the sines, cosines and inputs.
     """
-    prepared = trig_atoms_to_symbols(Program(inputs, (), outputs))
-    entries = [e for m in prepared.outputs.values() for e in m]
+    # the sines and cosines are named, not substituted: to_poly maps them to generators
+    raw = Program(inputs, (), outputs)
+    pairs, atoms = trig_names(raw)
+    prepared = Program(inputs, pairs, raw.outputs if not pairs else
+                       {n: sp.zeros(*m.shape) for n, m in raw.outputs.items()})
+    entries = [e for m in raw.outputs.values() for e in m]
     linear_in = list(linear_in)
     best = None
     use_sums = angle_sums != "none" and robot is not None
@@ -952,7 +975,8 @@ def closed_form_program(inputs: Mapping, outputs: Mapping, robot: RobotSpec | No
     trig_assignments = tuple(prepared.assignments) + tuple(new)
     others = list(prepared.input_symbols)
     # one conversion (the expensive step), reduced by c² + s² = 1 as it goes
-    base, base_polys = _make_ring(singles, [], others, "c", entries, max_terms=max_terms)
+    base, base_polys = _make_ring(singles, [], others, "c", entries, max_terms=max_terms,
+                                  atoms=atoms)
     variants = [(s, p) for s in ([True, False] if sum_angles else [False]) for p in ("c", "s")]
     for sums, pythagoras in variants:
         ring = TrigRing(singles, sum_angles if sums else [], others, pythagoras, base.domain,
@@ -1099,7 +1123,8 @@ def _matrix_of(dyn: Dynamics, output: str) -> sp.Matrix:
 def route_candidates(robot: RobotSpec | str, dynamics=None, *,
                      outputs: Iterable[str] = OUTPUTS, angle_sums: str = ANGLE_SUMS,
                      passes: bool = False, cse_routes: bool = True,
-                     cse_backends: Iterable[str] = CSE_BACKENDS) -> dict[str, list[Route]]:
+                     cse_backends: Iterable[str] = CSE_BACKENDS, prune: bool = True
+                     ) -> dict[str, list[Route]]:
     """Every route tried for each output, with its Program, count and time.
 
     Parameters
@@ -1120,6 +1145,14 @@ def route_candidates(robot: RobotSpec | str, dynamics=None, *,
         Include plain CSE of each method's matrices.
     cse_backends : iterable of str
         Backends of the plain CSE routes.
+    prune : bool
+        Skip the routes that cannot win by the two cost rules below (False builds
+        everything, for measuring the rules): sympy's CSE of a matrix whose
+        symengine CSE costs more than :data:`SYMPY_CSE_MARGIN` times the best
+        route built so far, and the closed form of ``C`` when that of ``M`` went
+        over its budget (:data:`CLOSED_FORM_TERMS_PER_OP`): C's expansion holds
+        the derivatives of M's expanded entries by every joint angle (its
+        Christoffel symbols), so it is larger still.
 
     Returns
     -------
@@ -1142,6 +1175,7 @@ def route_candidates(robot: RobotSpec | str, dynamics=None, *,
     inputs = _inputs_of(robot)
     qd = list(joint_symbols(robot.n)[1])
     result: dict[str, list[Route]] = {}
+    too_large: dict[str, str] = {}       # outputs whose closed form went over budget
     for output in outputs:
         routes: list[Route] = []
         if output == "tau":
@@ -1163,21 +1197,28 @@ def route_candidates(robot: RobotSpec | str, dynamics=None, *,
                 inputs, {"F": friction}, backend="sympy")))
         cse_list: list[Route] = []
         if output in ("M", "C", "G", "tau") and cse_routes:
-            for method, dyn in models.items():
-                matrix = _matrix_of(dyn, output)
-                backends = cse_backends_for(matrix, cse_backends)
-                cse_list.append(_timed(output, f"cse:{method}", lambda m=matrix, b=backends:
-                                       _finish_trig(_best_cse(inputs, {output: m}, b), (),
-                                                    angle_sums)))
+            cse_list = _cse_routes(output, models, inputs, tuple(cse_backends), angle_sums,
+                                   routes, margin=SYMPY_CSE_MARGIN if prune else None)
         if output in ("M", "C", "G"):
             method, dyn = closed_from
-            matrix = _matrix_of(dyn, output)
-            budget = closed_form_budget(routes + cse_list)
-            routes.append(_timed(output, f"closed_form:{method}", lambda m=matrix:
-                                 closed_form_program(
-                                     inputs, {output: m}, robot,
-                                     linear_in=qd if output == "C" else (),
-                                     angle_sums=angle_sums, max_terms=budget)))
+            name = f"closed_form:{method}"
+            if prune and output == "C" and "M" in too_large:
+                routes.append(Route(output, name, None, None, 0.0,
+                                    "not built: the closed form of M went over its budget ("
+                                    + too_large["M"] + ")"))
+            else:
+                matrix = _matrix_of(dyn, output)
+                budget = closed_form_budget(routes + cse_list)
+
+                def closed(m=matrix, budget=budget):
+                    try:
+                        return closed_form_program(
+                            inputs, {output: m}, robot, linear_in=qd if output == "C" else (),
+                            angle_sums=angle_sums, max_terms=budget)
+                    except TooLarge as exc:
+                        too_large[output] = str(exc)
+                        raise
+                routes.append(_timed(output, name, closed))
         result[output] = routes + cse_list
     return result
 
@@ -1221,6 +1262,89 @@ def closed_form_budget(routes: Iterable[Route]) -> int | None:
     if not totals:
         return None
     return max(CLOSED_FORM_MIN_TERMS, CLOSED_FORM_TERMS_PER_OP * min(totals))
+
+
+#: sympy's CSE (the slower backend) is run on a method's matrix only when symengine's
+#: result costs at most this many times the cheapest route already built for that
+#: output (symengine's CSE of every method included). Measured by
+#: ``benchmarks/routes.py --backends`` on the bundled robots up to six joints (M, C, G,
+#: tau of all three methods, 168 pairs): sympy's result was never below 0.822 times
+#: symengine's (polar's Lagrange C, 74 against 90; 0.92–0.99 on the larger arms; on
+#: the Panda's Lagrange C and tau sympy's is the larger), so a symengine result
+#: above 1/0.822 = 1.22 times the best cannot lead to the winner; 1.25 keeps a margin.
+SYMPY_CSE_MARGIN = 1.25
+
+
+def _cse_routes(output: str, models: Mapping[str, Dynamics], inputs, backends: tuple,
+                angle_sums: str, built: list[Route], margin: float | None = SYMPY_CSE_MARGIN
+                ) -> list[Route]:
+    """The plain-CSE route of each derivation of *output*.
+
+    symengine's CSE runs first on every method's matrix; the other backends run
+    on a matrix only when that result costs at most *margin* times the cheapest of
+    *built* and of those results (*margin* None: always). A cost rule, so the choice
+    is deterministic. Per method the cheapest backend is kept (ties: the earlier of
+    *backends*).
+    """
+    first = ("symengine",) if "symengine" in backends else ()
+    staged = []
+    for method, dyn in models.items():
+        start = time.perf_counter()
+        name = f"cse:{method}"
+        try:
+            matrix = _matrix_of(dyn, output)
+            chosen = cse_backends_for(matrix, backends)
+            runs = iter_cse_trials(inputs, {output: matrix},
+                                   backends=[b for b in first if b in chosen]
+                                   + [b for b in chosen if b not in first])
+            trials = [next(runs)] if first and first[0] in chosen else list(runs)
+            usable = [t for t in trials if t.program is not None]
+            if first and not usable:
+                trials += list(runs)       # symengine could not take it: the others must
+            staged.append([method, name, chosen, runs, trials, start, None])
+        except (ValueError, ProgramError) as exc:
+            staged.append([method, name, (), None, [], start, str(exc)])
+        staged[-1][5] = time.perf_counter() - start
+
+    def finished(trials, chosen):
+        usable = [t for t in trials if t.program is not None]
+        if not usable:
+            raise ProgramError("no CSE backend could take the expressions")
+        best = min(usable, key=lambda t: (_cost(t.program), chosen.index(t.backend)))
+        return _finish_trig(best.program, (), angle_sums)
+
+    provisional, done = {}, {}
+    for method, name, chosen, runs, trials, seconds, error in staged:
+        if error is None and any(t.program is not None for t in trials):
+            done[method] = finished(trials, chosen)
+            provisional[method] = _cost(done[method])
+    costs = [weighted_cost(r.ops) for r in built if r.ops is not None] + \
+        list(provisional.values())
+    bound = margin * min(costs) if costs and margin is not None else None
+    routes = []
+    for method, name, chosen, runs, trials, seconds, error in staged:
+        if error is not None:
+            routes.append(Route(output, name, None, None, seconds, error))
+            continue
+        start = time.perf_counter()
+        try:
+            program = done.get(method)
+            if len(trials) < len(chosen) and (method not in provisional or bound is None
+                                              or provisional[method] <= bound):
+                trials += list(runs)
+                program = finished(trials, chosen)
+            elif program is None:
+                program = finished(trials, chosen)
+        except (ValueError, ProgramError) as exc:
+            routes.append(Route(output, name, None, None,
+                                seconds + time.perf_counter() - start, str(exc)))
+            continue
+        skipped = [b for b in chosen if b not in {t.backend for t in trials}]
+        note = (f"{', '.join(skipped)} CSE not tried: symengine's costs more than "
+                f"{margin} times the best route") if skipped else ""
+        routes.append(Route(output, name, program, count_ops(program),
+                            seconds + time.perf_counter() - start, note))
+    return routes
 
 
 def _best_cse(inputs, outputs, backends=CSE_BACKENDS) -> Program:
