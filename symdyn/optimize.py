@@ -927,7 +927,7 @@ def _polish(program: Program, robot, sums: bool, max_terms: int) -> Program:
 def closed_form_program(inputs: Mapping, outputs: Mapping, robot: RobotSpec | None = None, *,
                         linear_in: Iterable[sp.Symbol] = (), angle_sums: str = ANGLE_SUMS,
                         backends: Iterable[str] = CSE_BACKENDS, cse: bool = True,
-                        max_terms: int | None = None) -> Program:
+                        max_terms: int | None = None, stats: dict | None = None) -> Program:
     """Expanded closed form, reduced by the trigonometric identities, in Horner form, CSE'd.
 
     Parameters
@@ -950,6 +950,8 @@ def closed_form_program(inputs: Mapping, outputs: Mapping, robot: RobotSpec | No
         Give up (:class:`TooLarge`, a ValueError) as soon as the expanded
         polynomials hold more terms than this: expanding a generic arm's
         matrices costs far more than it saves.
+    stats : dict, optional
+        Receives ``"terms"``: how many terms the expanded outputs hold.
 
     Returns
     -------
@@ -977,6 +979,8 @@ def closed_form_program(inputs: Mapping, outputs: Mapping, robot: RobotSpec | No
     # one conversion (the expensive step), reduced by c² + s² = 1 as it goes
     base, base_polys = _make_ring(singles, [], others, "c", entries, max_terms=max_terms,
                                   atoms=atoms)
+    if stats is not None:
+        stats["terms"] = sum(len(p) for p in base_polys)
     variants = [(s, p) for s in ([True, False] if sum_angles else [False]) for p in ("c", "s")]
     for sums, pythagoras in variants:
         ring = TrigRing(singles, sum_angles if sums else [], others, pythagoras, base.domain,
@@ -1176,6 +1180,7 @@ def route_candidates(robot: RobotSpec | str, dynamics=None, *,
     qd = list(joint_symbols(robot.n)[1])
     result: dict[str, list[Route]] = {}
     too_large: dict[str, str] = {}       # outputs whose closed form went over budget
+    expanded: dict[str, int] = {}        # terms of the closed forms built
     for output in outputs:
         routes: list[Route] = []
         if output == "tau":
@@ -1202,22 +1207,35 @@ def route_candidates(robot: RobotSpec | str, dynamics=None, *,
         if output in ("M", "C", "G"):
             method, dyn = closed_from
             name = f"closed_form:{method}"
+            budget = closed_form_budget(routes + cse_list)
+            # C holds the derivatives of M's entries by every joint angle (its Christoffel
+            # symbols): measured, its expansion holds about n times M's terms (4.7 × on the
+            # Puma 560, 6.5 × on the iiwa14)
+            predicted = robot.n * expanded["M"] if "M" in expanded else None
             if prune and output == "C" and "M" in too_large:
                 routes.append(Route(output, name, None, None, 0.0,
                                     "not built: the closed form of M went over its budget ("
                                     + too_large["M"] + ")"))
+            elif prune and output == "C" and predicted is not None and budget is not None \
+                    and predicted > budget:
+                routes.append(Route(output, name, None, None, 0.0,
+                                    f"not built: predicted to expand to about {predicted} "
+                                    f"terms ({robot.n} × M's {expanded['M']}), over its "
+                                    f"budget of {budget}"))
             else:
                 matrix = _matrix_of(dyn, output)
-                budget = closed_form_budget(routes + cse_list)
 
                 def closed(m=matrix, budget=budget):
+                    stats: dict = {}
                     try:
-                        return closed_form_program(
+                        program = closed_form_program(
                             inputs, {output: m}, robot, linear_in=qd if output == "C" else (),
-                            angle_sums=angle_sums, max_terms=budget)
+                            angle_sums=angle_sums, max_terms=budget, stats=stats)
                     except TooLarge as exc:
                         too_large[output] = str(exc)
                         raise
+                    expanded[output] = stats["terms"]
+                    return program
                 routes.append(_timed(output, name, closed))
         result[output] = routes + cse_list
     return result
@@ -1228,8 +1246,10 @@ def route_candidates(robot: RobotSpec | str, dynamics=None, *,
 #: the expansions hold 258 (M), 1,210 (C) and 24 (G) terms and win (192, 712, 19
 #: operations against CSE's larger counts); on a generic 4-joint arm they hold
 #: 2,477 and 4,393 terms and lose (1,538 and 2,251 operations against 565 and 1,115
-#: for CSE of the nested Lagrange form) after 27 s and 63 s.
-CLOSED_FORM_TERMS_PER_OP = 2
+#: for CSE of the nested Lagrange form) after 27 s and 63 s. The Franka Panda's M
+#: expands to 5,413 terms and wins with 1,358 operations (661/697) against 2,212 for the
+#: best CSE (1,243/969): 2 would have abandoned it, 3 keeps it.
+CLOSED_FORM_TERMS_PER_OP = 3
 #: ... and never below this many terms (small robots: always try).
 CLOSED_FORM_MIN_TERMS = 2000
 

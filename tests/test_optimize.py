@@ -322,3 +322,21 @@ def test_c_closed_form_skipped_when_m_goes_over_budget(polar_models, monkeypatch
     unpruned_c = next(r for r in full["C"] if r.name.startswith("closed_form"))
     assert unpruned_c.program is None and "exceeds" in unpruned_c.note
     assert _choices(pruned) == _choices(full)
+
+
+def test_c_closed_form_skipped_when_predicted_over_budget(polar_models, monkeypatch):
+    """M's closed form is built; C's (about n × M's terms) is predicted over its budget."""
+    import symdyn.optimize as optimize
+    robot, models = polar_models
+    budgets = {"M": 10 ** 6, "C": 1}
+    monkeypatch.setattr(optimize, "closed_form_budget",
+                        lambda routes: budgets[next(iter(routes)).output])
+    pruned = route_candidates(robot, models, outputs=("M", "C"))
+    full = route_candidates(robot, models, outputs=("M", "C"), prune=False)
+    closed = {out: next(r for r in routes if r.name.startswith("closed_form"))
+              for out, routes in pruned.items()}
+    assert closed["M"].program is not None
+    assert closed["C"].program is None and closed["C"].note.startswith("not built: predicted")
+    unpruned_c = next(r for r in full["C"] if r.name.startswith("closed_form"))
+    assert unpruned_c.program is None and "exceeds" in unpruned_c.note
+    assert _choices(pruned) == _choices(full)
