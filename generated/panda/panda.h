@@ -10,9 +10,9 @@
  * 7 x 7, row-major: M[i*7 + j].
  *
  * Operation counts of the code below (symdyn.opcount), derivation and route:
- *   panda_M    1245 mul, 969 add, 0 div; calls: cos 6, sin 6
- *       from kane, route cse:kane
- *   panda_C    3956 mul, 3299 add, 0 div; calls: cos 6, sin 6
+ *   panda_M    661 mul, 697 add, 0 div; calls: cos 6, sin 6
+ *       from lagrange, route closed_form:lagrange
+ *   panda_C    4299 mul, 3631 add, 0 div; calls: cos 6, sin 6
  *       from kane, route cse:kane
  *   panda_G    71 mul, 45 add, 0 div; calls: cos 6, sin 6
  *       from lagrange, route closed_form:lagrange
@@ -20,8 +20,8 @@
  *       from model, route cse:model
  *   panda_tau  400 mul, 362 add, 0 div; calls: cos 6, sin 6
  *       from newton_euler, route newton_euler_program
- *   panda_qdd  1665 mul, 1325 add, 7 div; calls: cos 6, sin 6
- *       from kane M, newton_euler tau, route ldlt(M, tau at qdd=0)
+ *   panda_qdd  1175 mul, 1143 add, 7 div; calls: cos 6, sin 6
+ *       from lagrange M, newton_euler tau, route ldlt(M, tau at qdd=0)
  */
 #ifndef PANDA_H
 #define PANDA_H
@@ -33,9 +33,9 @@ extern "C" {
 /** Number of joints. */
 #define PANDA_N 7
 
-/** joint-space inertia matrix M(q), motor inertia included; 1245 mul, 969 add, 0 div; calls: cos 6, sin 6. */
+/** joint-space inertia matrix M(q), motor inertia included; 661 mul, 697 add, 0 div; calls: cos 6, sin 6. */
 void panda_M(const double *q, double *M);
-/** Coriolis/centrifugal matrix C(q, qd) (Christoffel form, C qd = velocity terms); 3956 mul, 3299 add, 0 div; calls: cos 6, sin 6. */
+/** Coriolis/centrifugal matrix C(q, qd) (Christoffel form, C qd = velocity terms); 4299 mul, 3631 add, 0 div; calls: cos 6, sin 6. */
 void panda_C(const double *q, const double *qd, double *C);
 /** gravity torque G(q); 71 mul, 45 add, 0 div; calls: cos 6, sin 6. */
 void panda_G(const double *q, double *G);
@@ -43,7 +43,7 @@ void panda_G(const double *q, double *G);
 void panda_F(const double *qd, double *F);
 /** inverse dynamics tau = M qdd + C qd + G + F; 400 mul, 362 add, 0 div; calls: cos 6, sin 6. */
 void panda_tau(const double *q, const double *qd, const double *qdd, double *tau);
-/** forward dynamics qdd = M^-1 (tau - C qd - G - F), by an unrolled LDL^T solve; 1665 mul, 1325 add, 7 div; calls: cos 6, sin 6. */
+/** forward dynamics qdd = M^-1 (tau - C qd - G - F), by an unrolled LDL^T solve; 1175 mul, 1143 add, 7 div; calls: cos 6, sin 6. */
 void panda_qdd(const double *q, const double *qd, const double *tau, double *qdd);
 
 #ifdef __cplusplus
