@@ -1217,7 +1217,7 @@ def route_candidates(robot: RobotSpec | str, dynamics=None, *,
                                     "not built: the closed form of M went over its budget ("
                                     + too_large["M"] + ")"))
             elif prune and output == "C" and predicted is not None and budget is not None \
-                    and predicted > budget:
+                    and CLOSED_FORM_MIN_TERMS < budget < predicted:     # small: always try
                 routes.append(Route(output, name, None, None, 0.0,
                                     f"not built: predicted to expand to about {predicted} "
                                     f"terms ({robot.n} × M's {expanded['M']}), over its "

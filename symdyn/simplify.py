@@ -275,24 +275,25 @@ _SE_FUNCS = {sp.sin: "sin", sp.cos: "cos", sp.tan: "tan", sp.asin: "asin", sp.ac
 _SP_FUNCS = {name: func for func, name in _SE_FUNCS.items()}
 
 
-def _symengine_cse(exprs: list, symbols: Iterable[sp.Symbol], taken: set[str],
-                   counter: list[int]):
+#: Nodes the direct symengine path names before the CSE (see :func:`_direct_symengine`).
+_HOISTED = (sp.sin, sp.cos, sp.Piecewise)
+
+
+def _to_symengine(forward: dict, atoms: dict | None = None):
+    """sympy → symengine for the CSE backends: symbols through *forward*, nodes in
+    *atoms* (named sines, cosines, Piecewise) replaced, each node converted once."""
     import symengine as se
 
-    forward: dict = {}
-    back: dict = {}
-    for index, symbol in enumerate(symbols):
-        mirror = se.Symbol(f"v{index}")
-        forward[symbol] = mirror
-        back[f"v{index}"] = symbol
-
-    memo: dict = {}
+    atoms = atoms or {}
+    converted: dict[int, Any] = {}
 
     def to_se(node):
-        got = memo.get(node)
+        got = converted.get(id(node))
         if got is not None:
             return got
-        if isinstance(node, sp.Symbol):
+        if atoms and type(node) in _HOISTED and node in atoms:
+            got = atoms[node]
+        elif isinstance(node, sp.Symbol):
             got = forward[node]
         elif node.is_Integer:
             got = se.Integer(int(node))
@@ -314,22 +315,19 @@ def _symengine_cse(exprs: list, symbols: Iterable[sp.Symbol], taken: set[str],
             got = getattr(se, _SE_FUNCS[type(node)])(*[to_se(a) for a in node.args])
         else:
             raise _Unsupported(type(node).__name__)
-        memo[node] = got
+        converted[id(node)] = got
         return got
 
-    se_exprs = [to_se(e) for e in exprs]
-    replacements, reduced = se.cse(se_exprs)
-    temps: dict[str, sp.Symbol] = {}
-    for target, _ in replacements:
-        if str(target) in back:
-            raise _Unsupported("symengine reused an input name for a temporary")
-        temps[str(target)] = sp.Symbol(_next_internal(taken, counter))
-    back.update(temps)
+    return to_se
 
-    memo_back: dict = {}
+
+def _to_sympy(back: dict):
+    """symengine → sympy for the CSE backends: symbols by name through *back* (which
+    may still grow before the first call), each node converted once."""
+    memo: dict = {}
 
     def to_sp(node):
-        got = memo_back.get(node)
+        got = memo.get(node)
         if got is not None:
             return got
         kind = type(node).__name__
@@ -349,14 +347,37 @@ def _symengine_cse(exprs: list, symbols: Iterable[sp.Symbol], taken: set[str],
             got = _SP_FUNCS[kind](*[to_sp(a) for a in node.args])
         else:
             raise _Unsupported(kind)
-        memo_back[node] = got
+        memo[node] = got
         return got
 
+    return to_sp
+
+
+def _symengine_cse(exprs: list, symbols: Iterable[sp.Symbol], taken: set[str],
+                   counter: list[int]):
+    import symengine as se
+
+    forward: dict = {}
+    back: dict = {}
+    for index, symbol in enumerate(symbols):
+        mirror = se.Symbol(f"v{index}")
+        forward[symbol] = mirror
+        back[f"v{index}"] = symbol
+
+    to_se = _to_symengine(forward)
+    se_exprs = [to_se(e) for e in exprs]
+    replacements, reduced = se.cse(se_exprs)
+    temps: dict[str, sp.Symbol] = {}
+    for target, _ in replacements:
+        if str(target) in back:
+            raise _Unsupported("symengine reused an input name for a temporary")
+        temps[str(target)] = sp.Symbol(_next_internal(taken, counter))
+    back.update(temps)
+
+    to_sp = _to_sympy(back)
     pairs = [(temps[str(t)], to_sp(e)) for t, e in replacements]
     return pairs, [to_sp(e) for e in reduced]
 
-
-_HOISTED = (sp.sin, sp.cos, sp.Piecewise)
 
 
 def _direct_symengine(program: Program, trig: bool, temp_prefix: str) -> Program | None:
@@ -411,38 +432,7 @@ def _direct_symengine(program: Program, trig: bool, temp_prefix: str) -> Program
              zip(pairs, ((type(e), e.args[0]) for _, e in pairs))}
     atoms.update({node: forward[t] for node, (t, _) in zip(piecewise, hoisted)})
 
-    converted: dict[int, Any] = {}
-
-    def to_se(node):
-        got = converted.get(id(node))
-        if got is not None:
-            return got
-        if type(node) in _HOISTED and node in atoms:
-            got = atoms[node]
-        elif isinstance(node, sp.Symbol):
-            got = forward[node]
-        elif node.is_Integer:
-            got = se.Integer(int(node))
-        elif node.is_Rational:
-            got = se.Rational(int(node.p), int(node.q))
-        elif node.is_Float:
-            got = se.sympify(node)
-        elif node is sp.pi:
-            got = se.pi
-        elif node is sp.E:
-            got = se.E
-        elif isinstance(node, sp.Add):
-            got = se.Add(*[to_se(a) for a in node.args])
-        elif isinstance(node, sp.Mul):
-            got = se.Mul(*[to_se(a) for a in node.args])
-        elif isinstance(node, sp.Pow):
-            got = se.Pow(to_se(node.base), to_se(node.exp))
-        elif type(node) in _SE_FUNCS:
-            got = getattr(se, _SE_FUNCS[type(node)])(*[to_se(a) for a in node.args])
-        else:
-            raise _Unsupported(type(node).__name__)
-        converted[id(node)] = got
-        return got
+    to_se = _to_symengine(forward, atoms)
 
     with deep_recursion():
         se_exprs = [to_se(e) for e in outputs]
@@ -491,31 +481,7 @@ def _direct_symengine(program: Program, trig: bool, temp_prefix: str) -> Program
         if alive:
             back[str(target)] = next_name()
 
-    memo_back: dict = {}
-
-    def to_sp(node):
-        got = memo_back.get(node)
-        if got is not None:
-            return got
-        kind = type(node).__name__
-        if kind == "Symbol":
-            got = back[str(node)]
-        elif node.is_Number or not node.args:
-            got = sp.sympify(node)
-            if kind == "RealDouble":
-                got = sp.Float(float(node))
-        elif kind == "Add":
-            got = sp.Add(*[to_sp(a) for a in node.args])
-        elif kind == "Mul":
-            got = sp.Mul(*[to_sp(a) for a in node.args])
-        elif kind == "Pow":
-            got = sp.Pow(*[to_sp(a) for a in node.args])
-        elif kind in _SP_FUNCS:
-            got = _SP_FUNCS[kind](*[to_sp(a) for a in node.args])
-        else:
-            raise _Unsupported(kind)
-        memo_back[node] = got
-        return got
+    to_sp = _to_sympy(back)
 
     with deep_recursion():
         assignments += [(back[str(t)], to_sp(e))

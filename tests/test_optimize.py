@@ -10,6 +10,7 @@ test is fair; a target that is missed fails here (it is never relaxed).
 from __future__ import annotations
 
 import warnings
+from unittest import mock
 
 import mpmath
 import pytest
@@ -194,8 +195,12 @@ def test_random_robots_every_route_equals_the_derivations(data):
         warnings.simplefilter("ignore")
         robot = load_spec_text(_random_spec(data.draw), source="random.yaml")
     models = {method: symdyn.derive(robot, method) for method in ("newton_euler", "lagrange")}
-    candidates = route_candidates(robot, {"newton_euler": models["newton_euler"]},
-                                  outputs=OUTPUTS + ("h",), passes=True)
+    # Every route is built, the closed forms too: their budget of terms is a policy on
+    # time (a random arm may go over it), not part of what is checked here.
+    import symdyn.optimize as optimize
+    with mock.patch.object(optimize, "CLOSED_FORM_MIN_TERMS", 10 ** 7):
+        candidates = route_candidates(robot, {"newton_euler": models["newton_euler"]},
+                                      outputs=OUTPUTS + ("h",), passes=True)
     for output, routes in candidates.items():
         for route in routes:
             assert route.program is not None, (output, route.name, route.note)
@@ -329,6 +334,7 @@ def test_c_closed_form_skipped_when_predicted_over_budget(polar_models, monkeypa
     import symdyn.optimize as optimize
     robot, models = polar_models
     budgets = {"M": 10 ** 6, "C": 1}
+    monkeypatch.setattr(optimize, "CLOSED_FORM_MIN_TERMS", 0)    # the floor: always try
     monkeypatch.setattr(optimize, "closed_form_budget",
                         lambda routes: budgets[next(iter(routes)).output])
     pruned = route_candidates(robot, models, outputs=("M", "C"))

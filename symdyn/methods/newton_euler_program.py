@@ -264,10 +264,13 @@ def _joint_to_link(link: LinkSpec, convention: str) -> tuple[sp.Matrix, sp.Matri
     return rz, sp.Matrix([0, 0, d])
 
 
-def _in_joint_frame(link: LinkSpec, convention: str) -> tuple[sp.Matrix, sp.Matrix]:
+def _in_joint_frame(link: LinkSpec, convention: str, simplify: bool = True
+                    ) -> tuple[sp.Matrix, sp.Matrix]:
     rotation, translation = _joint_to_link(link, convention)
-    com = (rotation * sp.Matrix(link.com) + translation).applyfunc(sp.simplify)
-    inertia = (rotation * link.inertia_matrix * rotation.T).applyfunc(sp.simplify)
+    com = rotation * sp.Matrix(link.com) + translation
+    inertia = rotation * link.inertia_matrix * rotation.T
+    if simplify:
+        com, inertia = com.applyfunc(sp.simplify), inertia.applyfunc(sp.simplify)
     return com, inertia
 
 
@@ -286,9 +289,7 @@ def axisymmetric_end(link: LinkSpec, convention: str) -> bool:
     """
     if not link.is_revolute:
         return False
-    rotation, translation = _joint_to_link(link, convention)
-    com = rotation * sp.Matrix(link.com) + translation
-    inertia = rotation * link.inertia_matrix * rotation.T
+    com, inertia = _in_joint_frame(link, convention, simplify=False)
     if convention == "urdf":
         k = sp.Matrix(link.axis)
         along = (k.T * inertia * k)[0]
@@ -317,8 +318,6 @@ def _is_zero(expr) -> bool:
         if value.is_Number and abs(value) > sp.Float("1e-20", 30):
             return False
     return sp.simplify(expr) == 0
-
-
 
 
 def _end_link(link: LinkSpec, convention: str) -> LinkSpec:
