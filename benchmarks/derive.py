@@ -5,7 +5,8 @@ Run from the repository root::
     python benchmarks/derive.py              # all bundled robots
     python benchmarks/derive.py puma560      # one robot
     python benchmarks/derive.py --symbolic   # also the Puma 560 with all 60 inertial
-                                             # parameters symbolic
+                                             # parameters symbolic: each method, and
+                                             # symdyn check, generate and report
 
 Targets (issue 2, Puma 560, numeric parameters, on a 2-core machine): Newton–Euler ≤ 2 s,
 Lagrange ≤ 10 s, Kane ≤ 10 s, ``symdyn check puma560`` ≤ 30 s in all, peak memory of
@@ -19,6 +20,11 @@ fresh process with its peak memory. Targets: 6 joints — every method ≤ 30 s,
 ``symdyn check`` ≤ 60 s, ``symdyn generate`` ≤ 60 s, peak ≤ 2 GB; 7 joints —
 ``check`` ≤ 120 s, ``generate`` ≤ 120 s. The Puma 560 derivations are timed in the
 same run as a peer, so the ratios survive a loaded machine.
+
+``--symbolic`` runs ``symdyn check``, ``generate`` and ``report`` on the Puma 560 with
+``parameters: symbolic`` as commands, each in a fresh process, and prints its wall and
+CPU time. Targets (issue 8): check ≤ 120 s, generate ≤ 60 s, report ≤ 120 s, and the
+emitted tau ≤ 400 multiplications (read off the report.json that generate writes).
 """
 
 from __future__ import annotations
@@ -119,13 +125,55 @@ def generic_set(timeout: float) -> None:
                   f"{ratio}  {verdict} {row.get('note', '')}", flush=True)
 
 
-def symbolic_puma():
+SYMBOLIC_TARGETS = {"check": 120, "generate": 60, "report": 120}
+
+
+def measure_command(args: list[str]) -> dict:
+    """Run ``python -m symdyn ARGS`` in a fresh process: wall and CPU seconds."""
+    import resource
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    start = time.perf_counter()
+    done = subprocess.run([sys.executable, "-m", "symdyn", "--quiet", *args],
+                          capture_output=True, text=True)
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return {"ok": done.returncode == 0, "seconds": time.perf_counter() - start,
+            "cpu": (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime),
+            "stderr": done.stderr}
+
+
+def symbolic_commands() -> None:
+    """check, generate and report of the symbolic Puma 560, against their targets."""
+    import tempfile
+    from pathlib import Path
+    folder = Path(tempfile.mkdtemp())
+    spec = folder / "puma560_symbolic.yaml"
+    spec.write_text(symbolic_puma_text())
+    commands = {"check": ["check", str(spec)],
+                "generate": ["generate", str(spec), "--out", str(folder / "out")],
+                "report": ["report", str(spec)]}
+    for name, args in commands.items():
+        row = measure_command(args)
+        limit = SYMBOLIC_TARGETS[name]
+        print(f"    symdyn {name:<9} {row['seconds']:7.1f} s wall {row['cpu']:7.1f} s CPU  "
+              f"target <= {limit} s: {'ok' if row['cpu'] <= limit else 'MISSED'}"
+              + ("" if row["ok"] else f"  FAILED: {row['stderr'].strip()[-200:]}"), flush=True)
+    report = json.loads((folder / "out" / "report.json").read_text())
+    mul = report["emitted"]["tau"]["mul"]
+    print(f"    emitted tau   {mul} mul  target <= 400: {'ok' if mul <= 400 else 'MISSED'}")
+
+
+def symbolic_puma_text() -> str:
+    """The bundled Puma 560 spec with ``parameters: symbolic``."""
     from importlib import resources
     spec = (resources.files("symdyn") / "robots" / "puma560.yaml").read_text()
     lines = [line for line in spec.splitlines() if not line.startswith("parameters:")]
     lines.insert(next(i for i, line in enumerate(lines) if line.startswith("links:")),
                  "parameters: symbolic")
-    return load_spec_text("\n".join(lines), source="puma560 (parameters: symbolic)")
+    return "\n".join(lines) + "\n"
+
+
+def symbolic_puma():
+    return load_spec_text(symbolic_puma_text(), source="puma560 (parameters: symbolic)")
 
 
 def main(argv=None) -> int:
@@ -172,6 +220,7 @@ def main(argv=None) -> int:
         result = check_equivalence(robot, states=20)
         print(f"    check         {time.perf_counter() - start:8.2f} s, "
               f"{'all agree' if result.ok else 'DISAGREE'}")
+        symbolic_commands()
     return 0
 
 

@@ -24,7 +24,7 @@ import time
 import warnings
 
 from symdyn.opcount import count_ops
-from symdyn.optimize import route_candidates, cheapest_route, tau_program
+from symdyn.routes import route_candidates, cheapest_route, tau_program
 from symdyn.report import symbolic_inertial
 from symdyn.spec import load_robot
 

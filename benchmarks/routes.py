@@ -1,12 +1,12 @@
 """Time and count every route of the route choice (``symdyn generate``'s longest phase).
 
 Default: derive ROBOT by the three methods, build every route of every output
-(:func:`symdyn.optimize.route_candidates`) with the cost-based pruning and print
+(:func:`symdyn.routes.route_candidates`) with the cost-based pruning and print
 each route's time, count and note; ``--compare`` builds them once more without
 pruning (``prune=False``) in the same process and prints both totals, their ratio
 and whether the chosen routes are the same.
 
-``--backends ROBOT...`` measures what :data:`symdyn.optimize.SYMPY_CSE_MARGIN`
+``--backends ROBOT...`` measures what :data:`symdyn.routes.SYMPY_CSE_MARGIN`
 rests on: for every method's M, C, G and tau, the cost of sympy's CSE over
 symengine's (the smallest ratio is the most sympy ever saved).
 
@@ -32,7 +32,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from symdyn.methods import derive  # noqa: E402
 from symdyn.model import METHODS  # noqa: E402
 from symdyn.opcount import count_ops  # noqa: E402
-from symdyn.optimize import _inputs_of, _matrix_of, cheapest_route, route_candidates  # noqa: E402
+from symdyn.optimize import _inputs_of  # noqa: E402
+from symdyn.routes import _matrix_of, cheapest_route, route_candidates  # noqa: E402
 from symdyn.simplify import cse_trials  # noqa: E402
 from symdyn.spec import load_robot  # noqa: E402
 from symdyn.trigcost import weighted_cost  # noqa: E402

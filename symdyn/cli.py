@@ -301,8 +301,7 @@ def report(state: _State, robot: str, as_json: bool, strict: bool, base, tip) ->
     from .report import operation_report, report_markdown
     with _user_errors(state):
         spec = load_robot(robot, strict=strict, base=base, tip=tip)
-        state.progress("deriving by every method and counting operations")
-        data = operation_report(spec)
+        data = operation_report(spec, progress=state.progress)
     click.echo(json_module.dumps(data, indent=2) if as_json else report_markdown(data))
 
 

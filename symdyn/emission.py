@@ -7,7 +7,7 @@ the headers of the generated files and ``symdyn report`` is
 :func:`symdyn.opcount.count_ops` of those same Programs.
 
 * :func:`cheapest_emission` — every function by its cheapest route across the
-  three derivations (:mod:`symdyn.optimize`, ranked by the cost model of
+  three derivations (:mod:`symdyn.routes`, ranked by the cost model of
   :mod:`symdyn.trigcost`); what ``symdyn generate`` writes by default.
 * :func:`method_emission` — one derivation's own matrices after CSE
   (:func:`build_program`), or any Program given; ``symdyn generate --method M``.
@@ -367,7 +367,8 @@ def cheapest_emission(robot, models: Mapping[str, Dynamics] | None = None, *,
     ('newton_euler_program', 'lagrange')
     """
     from .methods import derive
-    from .optimize import OUTPUTS, cheapest_route, merge_programs, route_candidates
+    from .optimize import merge_programs
+    from .routes import OUTPUTS, cheapest_route, route_candidates
     from .spec import load_robot
 
     say = progress or (lambda message: None)

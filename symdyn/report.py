@@ -41,7 +41,7 @@ import sympy as sp
 
 from .model import METHODS, Dynamics
 from .opcount import OpCount, count_ops
-from .program import Program, ProgramError
+from .program import Program, ProgramError, substitute
 from .spec import RobotSpec, load_robot
 
 __all__ = ["operation_report", "emission_report", "report_markdown", "literature", "symbolic_inertial",
@@ -157,7 +157,8 @@ def emission_report(emission) -> dict:
     >>> data["emitted"]["M"]["route"], data["methods"]["kane"]["M"]["cse"]["mul"] > 0
     ('closed_form:lagrange', True)
     """
-    from .optimize import _best_cse, _finish_trig, fold_piecewise_constants
+    from .optimize import _finish_trig, fold_piecewise_constants
+    from .routes import _best_cse
     from .trigcost import TRIG_CALL_WEIGHT, TRIG_CALLS
 
     robot = emission.robot
@@ -211,49 +212,60 @@ def _inputs(dyn: Dynamics) -> dict:
 
 
 def _zero_qdd(obj, qdd):
-    zero = {s: 0 for s in qdd}
+    zero = {s: sp.S.Zero for s in qdd}
+    memo: dict = {}
     if isinstance(obj, Program):
-        assignments = tuple((t, e.xreplace(zero)) for t, e in obj.assignments)
-        outputs = {k: sp.ImmutableMatrix(m).xreplace(zero) for k, m in obj.outputs.items()}
+        assignments = tuple((t, substitute(e, zero, memo)) for t, e in obj.assignments)
+        outputs = {k: substitute(m, zero, memo) for k, m in obj.outputs.items()}
         return Program(obj.inputs, assignments, outputs).prune()
-    return obj.xreplace(zero)
+    return substitute(obj, zero, memo)
 
 
 def _simplified_counts(dyn: Dynamics, robot: RobotSpec, solve: OpCount,
-                       own: Mapping) -> tuple[dict, float]:
-    """Per term the ``simplified`` count (per-entry closed form) and the ``qdd`` estimate."""
-    from .optimize import closed_form_program, fold_piecewise_constants
+                       cache: dict | None = None) -> tuple[dict, float]:
+    """Per term the ``simplified`` count (per-entry closed form) and the ``qdd`` estimate.
+
+    M, C and G of the method are expanded together (one ring, one memo of
+    subexpressions); tau − F is then ``M·qdd + C·qd + G`` in that ring: the
+    polynomial normal form is unique (``c² + s² = 1`` applied one way), so this
+    is the expansion of the method's own tau, and costs a fraction of a second
+    where expanding tau again took longer than M, C and G together. *cache* is
+    passed to :meth:`symdyn.optimize.Expansion.closed_form`: a method whose
+    expanded matrices equal another's is given the Horner forms already built.
+    """
+    from .optimize import expand_outputs, fold_piecewise_constants
 
     start = time.perf_counter()
     inputs = _inputs(dyn)
-    qd = list(dyn.qd)
+    qd, qdd = list(dyn.qd), list(dyn.qdd)
+    n = robot.n
     terms = dyn.terms()
     friction = dyn.F.applyfunc(fold_piecewise_constants)
-    simple: dict = {}
-    for name in ("M", "C", "G", "F", "tau"):
-        try:
-            if name == "F":
-                simple[name] = Program(inputs, (), {"F": friction})
-            elif name == "tau":
-                simple[name] = closed_form_program(inputs, {"tau": dyn.tau - dyn.F}, robot,
-                                                   cse=False)
-            else:
-                simple[name] = closed_form_program(
-                    inputs, {name: terms[name]}, robot, cse=False,
-                    linear_in=qd if name == "C" else ())
-        except (ValueError, ProgramError):
-            simple[name] = None
+    simple: dict = {"F": Program(inputs, (), {"F": friction})}
+    try:
+        expansion = expand_outputs(inputs, {k: terms[k] for k in ("M", "C", "G")}, robot)
+    except (ValueError, ProgramError):
+        expansion = None        # not polynomial in the sines and cosines: not simplified
+    if expansion is not None:
+        m, c, g = (expansion.polys[k] for k in ("M", "C", "G"))
+        reduce = expansion.ring.reduce
+        tau = [reduce(sum((m[i * n + j] * expansion.generator(qdd[j])
+                           + c[i * n + j] * expansion.generator(qd[j]) for j in range(n)),
+                          g[i])) for i in range(n)]
+        expansion = expansion.with_output("tau", tau, (n, 1))
+        for name in ("M", "C", "G", "tau"):
+            simple[name] = expansion.closed_form(
+                [name], linear_in=qd if name == "C" else (), cse=False, cache=cache)
     out: dict = {}
     for name in ("M", "C", "G", "F", "tau"):
-        ops = count_ops(simple[name]) if simple[name] is not None else None
+        ops = count_ops(simple[name]) if simple.get(name) is not None else None
         if name == "tau" and ops is not None:
             ops = ops + count_ops(friction)
         out[name] = {"simplified": _counts(ops)}
     # forward dynamics: M, the bias h = tau(q, qd, 0) and an LDLᵀ solve
-    qdd = list(dyn.qdd)
     raw_m = count_ops(terms["M"])
     entry = {"raw": _counts(raw_m + count_ops(_zero_qdd(dyn.tau, qdd)) + solve)}
-    if simple["M"] is not None and simple["tau"] is not None:
+    if simple.get("tau") is not None:
         h_simple = count_ops(_zero_qdd(simple["tau"], qdd)) + count_ops(friction)
         entry["simplified"] = _counts(count_ops(simple["M"]) + h_simple + solve)
     else:
@@ -334,7 +346,7 @@ def operation_report(robot: RobotSpec | str, *, methods: Iterable[str] = METHODS
     from .emission import cheapest_emission
     from .equivalence import random_states
     from .methods import derive
-    from .optimize import solve_cost, tau_program
+    from .routes import solve_cost, tau_program
 
     from .singular_mass import refuse_forward_dynamics
     say = progress or (lambda message: None)
@@ -360,12 +372,12 @@ def operation_report(robot: RobotSpec | str, *, methods: Iterable[str] = METHODS
 
     # ---------------------------------------------------------- per method, extended
     simplification_times = {}
+    closed_forms: dict = {}     # equal expansions share their Horner forms
     for method in methods:
         if not simplified:
             break
         say(f"counting {method}: simplified")
-        counts, seconds = _simplified_counts(models[method], robot, solve_ops,
-                                             report["methods"].get(method, {}))
+        counts, seconds = _simplified_counts(models[method], robot, solve_ops, closed_forms)
         own = report["methods"].setdefault(method, {})
         for term, entry in counts.items():
             own.setdefault(term, {}).update(entry)
@@ -510,7 +522,7 @@ def report_markdown(report: Mapping) -> str:
                   + ("agree." if check["ok"] else "DISAGREE.")]
     equivalence = report.get("equivalence")
     if equivalence:
-        lines += ["", f"Equivalence of the methods: "
+        lines += ["", "Equivalence of the methods: "
                   + ("all agree" if equivalence["ok"] else "DISAGREEMENT")
                   + f" ({equivalence['states']} states, {equivalence['digits']} digits)."]
     lines += ["", "## Literature", "", "| source | what | mul | add |", "|---|---|---|---|"]

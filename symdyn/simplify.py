@@ -593,7 +593,7 @@ def iter_cse_trials(inputs, outputs=None, *, backends: Iterable[str] = BACKENDS,
 
     The expressions are prepared (sines, cosines and Piecewise named) once, on the
     first request, and shared by every backend; a caller that has seen enough
-    (see :func:`symdyn.optimize.route_candidates`) stops asking.
+    (see :func:`symdyn.routes.route_candidates`) stops asking.
 
     Yields
     ------

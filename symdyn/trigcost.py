@@ -1,6 +1,6 @@
 """The cost model of sine and cosine calls, and angle sums from products where cheaper.
 
-One model serves the optimiser (:mod:`symdyn.optimize`, which ranks routes by
+One model serves the optimiser (:mod:`symdyn.routes`, which ranks routes by
 :func:`weighted_cost`) and the emitted functions (:func:`angle_sums_from_products`,
 applied by :mod:`symdyn.emission` before the code is counted and printed):
 

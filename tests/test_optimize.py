@@ -1,4 +1,4 @@
-"""The cheapest routes (symdyn.optimize): every route equals the raw derivations, and the
+"""The cheapest routes (symdyn.routes, symdyn.optimize): every route equals the raw derivations, and the
 Puma 560 counts stay within the targets of issue 3.
 
 Equality is checked at seeded random states in 30-digit arithmetic: each route's Program
@@ -23,11 +23,11 @@ from symdyn.methods.newton_euler_program import axisymmetric_end, inverse_dynami
 from symdyn.model import METHODS
 from symdyn.opcount import count_ops
 from symdyn.trigcost import weighted_cost
-from symdyn.optimize import (OUTPUTS, TrigRing, _Angle, cheapest_route, closed_form_program,
-                             emission_program,
-                             fold_piecewise_constants, merge_programs, parallel_pairs,
-                             polish_program, route_candidates, route_programs, solve_cost,
-                             tau_program)
+from symdyn.optimize import (closed_form_program, fold_piecewise_constants, merge_programs,
+                             polish_program)
+from symdyn.routes import (OUTPUTS, cheapest_route, emission_program, route_candidates,
+                           route_programs, solve_cost, tau_program)
+from symdyn.trigring import TrigRing, _Angle, parallel_pairs
 from symdyn.program import Program
 from symdyn.report import symbolic_inertial
 from symdyn.spec import load_robot, load_spec_text
@@ -92,6 +92,34 @@ def test_puma_every_route_equals_every_method(puma):
         for route in routes:
             assert route.program is not None, (output, route.name, route.note)
             assert_program_equals(route.program, models, [output], robot, states=2)
+
+
+def test_expansions_of_every_method_are_one_polynomial(puma):
+    """The expanded M, C, G of the three methods are equal polynomials (the normal form
+    modulo c² + s² = 1 is unique), so tau − F assembled as M·qdd + C·qd + G in the ring
+    is the expansion of each method's own tau, and a closed form built once serves all."""
+    from symdyn.optimize import expand_outputs
+    from symdyn.report import _inputs
+    robot, models, _ = puma
+    cache: dict = {}
+    programs = {}
+    for method, dyn in models.items():
+        terms = dyn.terms()
+        inputs = _inputs(dyn)
+        expansion = expand_outputs(inputs, {k: terms[k] for k in ("M", "C", "G")}, robot)
+        direct = expand_outputs(inputs, {"tau": dyn.tau - dyn.F}, robot)
+        m, c, g = (expansion.polys[k] for k in ("M", "C", "G"))
+        n = robot.n
+        tau = [expansion.ring.reduce(sum((m[i * n + j] * expansion.generator(dyn.qdd[j])
+                                          + c[i * n + j] * expansion.generator(dyn.qd[j])
+                                          for j in range(n)), g[i])) for i in range(n)]
+        for assembled, expanded in zip(tau, direct.polys["tau"]):
+            assert sp.expand(expansion.ring.to_expr(assembled)
+                             - direct.ring.to_expr(expanded)) == 0, method
+        programs[method] = expansion.closed_form(["C"], linear_in=dyn.qd, cse=False,
+                                                 cache=cache)
+    assert len(cache) == 1          # Lagrange's C (which held cos q1 before it cancelled) too
+    assert_program_equals(programs["kane"], models, ["C"], robot, states=2)
 
 
 def test_puma_tau_target():
@@ -197,8 +225,8 @@ def test_random_robots_every_route_equals_the_derivations(data):
     models = {method: symdyn.derive(robot, method) for method in ("newton_euler", "lagrange")}
     # Every route is built, the closed forms too: their budget of terms is a policy on
     # time (a random arm may go over it), not part of what is checked here.
-    import symdyn.optimize as optimize
-    with mock.patch.object(optimize, "CLOSED_FORM_MIN_TERMS", 10 ** 7):
+    import symdyn.routes as routes_module
+    with mock.patch.object(routes_module, "CLOSED_FORM_MIN_TERMS", 10 ** 7):
         candidates = route_candidates(robot, {"newton_euler": models["newton_euler"]},
                                       outputs=OUTPUTS + ("h",), passes=True)
     for output, routes in candidates.items():
@@ -314,10 +342,10 @@ def test_pruning_keeps_the_unpruned_choice(polar_models):
 
 
 def test_c_closed_form_skipped_when_m_goes_over_budget(polar_models, monkeypatch):
-    import symdyn.optimize as optimize
+    import symdyn.routes as routes_module
     robot, models = polar_models
-    monkeypatch.setattr(optimize, "CLOSED_FORM_MIN_TERMS", 0)
-    monkeypatch.setattr(optimize, "CLOSED_FORM_TERMS_PER_OP", 0.05)
+    monkeypatch.setattr(routes_module, "CLOSED_FORM_MIN_TERMS", 0)
+    monkeypatch.setattr(routes_module, "CLOSED_FORM_TERMS_PER_OP", 0.05)
     pruned = route_candidates(robot, models, outputs=("M", "C"))
     full = route_candidates(robot, models, outputs=("M", "C"), prune=False)
     closed = {out: next(r for r in routes if r.name.startswith("closed_form"))
@@ -331,11 +359,11 @@ def test_c_closed_form_skipped_when_m_goes_over_budget(polar_models, monkeypatch
 
 def test_c_closed_form_skipped_when_predicted_over_budget(polar_models, monkeypatch):
     """M's closed form is built; C's (about n × M's terms) is predicted over its budget."""
-    import symdyn.optimize as optimize
+    import symdyn.routes as routes_module
     robot, models = polar_models
     budgets = {"M": 10 ** 6, "C": 1}
-    monkeypatch.setattr(optimize, "CLOSED_FORM_MIN_TERMS", 0)    # the floor: always try
-    monkeypatch.setattr(optimize, "closed_form_budget",
+    monkeypatch.setattr(routes_module, "CLOSED_FORM_MIN_TERMS", 0)    # the floor: always try
+    monkeypatch.setattr(routes_module, "closed_form_budget",
                         lambda routes: budgets[next(iter(routes)).output])
     pruned = route_candidates(robot, models, outputs=("M", "C"))
     full = route_candidates(robot, models, outputs=("M", "C"), prune=False)

@@ -10,7 +10,7 @@ from symdyn.model import METHODS
 from symdyn.opcount import count_ops
 from symdyn.codegen import generate
 from symdyn.emission import QDD_ROUTE, cheapest_emission
-from symdyn.optimize import cheapest_route, emission_program
+from symdyn.routes import cheapest_route, emission_program
 from symdyn.report import (FUNCTIONS, LITERATURE, literature, operation_report,
                            report_markdown, symbolic_inertial)
 from symdyn.spec import load_robot

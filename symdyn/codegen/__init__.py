@@ -50,7 +50,7 @@ __all__ = ["build_program", "program_inputs", "emit", "generate", "write_emissio
 
 #: Formulation used when none is asked for (normally the cheapest for tau).
 #: ``"cheapest"`` emits every function by its cheapest route across the three
-#: derivations (:mod:`symdyn.optimize`); a method name emits that derivation's own
+#: derivations (:mod:`symdyn.routes`); a method name emits that derivation's own
 #: matrices after CSE (:func:`build_program`).
 CHEAPEST = "cheapest"
 DEFAULT_METHOD = CHEAPEST
