@@ -153,30 +153,6 @@ def test_proof_not_attempted_says_why():
     assert "up to 3 joints (this robot has 4" in table
 
 
-SINGULAR = """
-name: half_arm
-convention: standard
-links:
-  - {joint: revolute, a: 0.3, alpha: pi/2, d: 0.2, theta: 0, mass: 2, com: [0.1, 0, 0],
-     inertia: [0.02, 0.03, 0.04, 0.001, 0, 0]}
-  - {joint: revolute, a: 0.25, alpha: 0, d: 0, theta: 0, mass: 1.5, com: [-0.1, 0, 0.05],
-     inertia: [0.01, 0.02, 0.02, 0, 0, 0]}
-  - {joint: revolute, a: 0, alpha: -pi/2, d: 0, theta: 0, mass: 0, com: [0, 0, 0],
-     inertia: [0, 0, 0, 0, 0, 0]}
-  - {joint: revolute, a: 0, alpha: 0, d: 0.1, theta: 0, mass: 0, com: [0, 0, 0],
-     inertia: [0, 0, 0, 0, 0, 0]}
-"""
-
-
-def test_massless_links_give_a_singular_m_not_a_disagreement():
-    spec = load_spec_text(SINGULAR, source="half_arm.yaml")
-    result = check_equivalence(spec, methods=("lagrange", "newton_euler"), states=3)
-    assert result.ok, result.table()
-    assert result.singular and result.massless == (3, 4)
-    assert ("methods agree; M is only positive semi-definite (smallest eigenvalue 0): "
-            "links 3–4 carry no inertia") in result.table()
-
-
 @pytest.mark.parametrize("value, field, message", [
     ("-1.5708", "alpha", "-1.5708 is 3.7e-6 from -pi/2; write -pi/2 for exact zeros"),
     ("3.14159", "theta", "3.14159 is 2.7e-6 from pi; write pi for exact zeros"),

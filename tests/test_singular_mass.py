@@ -161,3 +161,12 @@ def test_runtime_qdd_refuses_a_state_where_m_is_singular(monkeypatch):
     nan_in = q.copy()
     nan_in[1, 0] = np.nan                 # not finite in: not finite out, no error
     assert not np.isfinite(rt.qdd(nan_in, q, q)[1]).all()
+
+
+def test_massless_links_give_a_singular_m_not_a_disagreement():
+    spec = load_spec_text(HALF_ARM, source="half_arm.yaml")
+    result = check_equivalence(spec, methods=("lagrange", "newton_euler"), states=3)
+    assert result.ok, result.table()
+    assert result.singular and result.massless == (3, 4)
+    assert ("methods agree; M is only positive semi-definite (smallest eigenvalue 0): "
+            "links 3–4 carry no inertia") in result.table()
