@@ -54,7 +54,7 @@ from .spec import RobotSpec
 from .trigcost import weighted_cost
 from .trigring import TooLarge, TrigRing, _constant_atoms, _fresh, _make_ring, _trig_angles
 
-__all__ = ["closed_form_program", "expand_outputs", "Expansion", "polish_program", "merge_programs", "program_cse",
+__all__ = ["closed_form_program", "expand_outputs", "christoffel_expansion", "Expansion", "polish_program", "merge_programs", "program_cse",
            "fold_piecewise_constants", "TooLarge", "CSE_BACKENDS", "ANGLE_SUMS"]
 
 #: Fast CSE backends (``sympy_basic`` takes a minute on the Puma's C).
@@ -596,7 +596,7 @@ def expand_outputs(inputs: Mapping, outputs: Mapping, robot: RobotSpec | None = 
     >>> expansion = expand_outputs({"q": tuple(dyn.q), "params": tuple(dyn.params)},
     ...                            {"G": dyn.G}, symdyn.load_robot("twolink"))
     >>> [len(p) for p in expansion.polys["G"]]
-    [2, 1]
+    [3, 2]
     """
     # the sines and cosines are named, not substituted: to_poly maps them to generators
     raw = Program(inputs, (), outputs)
@@ -615,3 +615,71 @@ def expand_outputs(inputs: Mapping, outputs: Mapping, robot: RobotSpec | None = 
         k += m.rows * m.cols
     return Expansion(prepared.inputs, base, polys, shapes, tuple(singles), tuple(sum_angles),
                      tuple(prepared.assignments) + tuple(new), angle_sums)
+
+
+def christoffel_expansion(expansion: Expansion, q, qd, *, max_terms: int | None = None,
+                          name: str = "M") -> Expansion:
+    """*expansion* with ``C`` added: the Christoffel symbols of its expanded ``M``.
+
+    ``C_ij = Σ_k ½ (∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i) qd_k``, differentiated
+    in the ring (``∂c_k/∂q_k = −s_k``, ``∂s_k/∂q_k = c_k``, ``∂q_k/∂q_k = 1`` for a
+    prismatic joint) and reduced. This is Lagrange's C, and every method's (each
+    gives ``C = ½ ∂(C·qd)/∂qd``, which the symmetry of the Christoffel symbols in
+    their last two indices makes the same matrix); as the reduced polynomial is
+    unique, it equals the expansion of the derived C, for a fraction of the time
+    (the Franka Panda: 1.5 s, where expanding Lagrange's C took minutes).
+
+    Raises
+    ------
+    ValueError
+        If an angle of the ring is not one joint's (``q_i + constant``), whose
+        derivative this does not know; :class:`~symdyn.trigring.TooLarge` when C
+        holds more than *max_terms* terms.
+
+    Examples
+    --------
+    >>> import symdyn
+    >>> dyn = symdyn.derive("twolink")
+    >>> inputs = {"q": tuple(dyn.q), "qd": tuple(dyn.qd), "params": tuple(dyn.params)}
+    >>> robot = symdyn.load_robot("twolink")
+    >>> ex = christoffel_expansion(expand_outputs(inputs, {"M": dyn.M}, robot), dyn.q, dyn.qd)
+    >>> trig = {s: f(a.arg) for a in ex.singles for s, f in ((a.cos, sp.cos), (a.sin, sp.sin))}
+    >>> sp.simplify(ex.ring.to_expr(ex.polys["C"][0]).xreplace(trig) - dyn.C[0, 0])
+    0
+    """
+    ring = expansion.ring
+    gens = ring.ring.gens
+    n = len(q)
+    if any(not a.joints and a.arg.free_symbols & set(q) for a in expansion.singles):
+        raise ValueError("an angle of several joints: its derivative is not written here")
+    by_joint = {a.joints[0]: a for a in expansion.singles if len(a.joints) == 1}
+    m = expansion.polys[name]
+
+    def derivative(poly, k):
+        out = ring.ring.zero
+        angle = by_joint.get(k)
+        if angle is not None:
+            cos, sin = (gens[ring.index[s]] for s in (angle.cos, angle.sin))
+            out += poly.diff(cos) * -sin + poly.diff(sin) * cos
+        if q[k] in ring.index:
+            out += poly.diff(gens[ring.index[q[k]]])
+        return ring.reduce(out)
+
+    dm = [[[None] * n for _ in range(n)] for _ in range(n)]     # dm[k][i][j] = ∂M_ij/∂q_k
+    for k in range(n):
+        for i in range(n):
+            for j in range(i, n):
+                dm[k][i][j] = dm[k][j][i] = derivative(m[i * n + j], k)
+    half = ring.domain.convert(sp.Rational(1, 2))
+    rates = [gens[ring.index[r]] for r in qd]
+    c, total = [], 0
+    for i in range(n):
+        for j in range(n):
+            entry = ring.ring.zero
+            for k in range(n):
+                entry += (dm[k][i][j] + dm[j][i][k] - dm[i][j][k]) * rates[k]
+            c.append(ring.reduce(entry * half))
+            total += len(c[-1])
+            if max_terms is not None and total > max_terms:
+                raise TooLarge(f"the expanded form exceeds {max_terms} terms")
+    return expansion.with_output("C", c, (n, n))

@@ -47,8 +47,8 @@ import sympy as sp
 from .model import Dynamics, joint_symbols
 from .opcount import OpCount, count_ops
 from .optimize import (ANGLE_SUMS, CSE_BACKENDS, _cost, _finish_trig, _inline_atoms,
-                       _inputs_of, closed_form_program, fold_piecewise_constants,
-                       merge_programs, polish_program, program_cse)
+                       _inputs_of, christoffel_expansion, expand_outputs,
+                       fold_piecewise_constants, merge_programs, polish_program, program_cse)
 from .program import Program, ProgramError
 from .simplify import cse_program, iter_cse_trials
 from .spec import RobotSpec, load_robot
@@ -203,7 +203,10 @@ def route_candidates(robot: RobotSpec | str, dynamics=None, *,
         route built so far, and the closed form of ``C`` when that of ``M`` went
         over its budget (:data:`CLOSED_FORM_TERMS_PER_OP`): C's expansion holds
         the derivatives of M's expanded entries by every joint angle (its
-        Christoffel symbols), so it is larger still.
+        Christoffel symbols), so it is larger still. When M's closed form is
+        built, C's is built from M's expansion by those derivatives
+        (:func:`~symdyn.optimize.christoffel_expansion`), not by expanding the
+        derived C again.
 
     Returns
     -------
@@ -224,10 +227,10 @@ def route_candidates(robot: RobotSpec | str, dynamics=None, *,
     closed_from = next(((m, models[m]) for m in ("lagrange", "newton_euler", "kane")
                         if m in models), next(iter(models.items())))
     inputs = _inputs_of(robot)
-    qd = list(joint_symbols(robot.n)[1])
+    q, qd = (list(s) for s in joint_symbols(robot.n)[:2])
     result: dict[str, list[Route]] = {}
     too_large: dict[str, str] = {}       # outputs whose closed form went over budget
-    expanded: dict[str, int] = {}        # terms of the closed forms built
+    expansions: dict = {}                # M's expansion, from which C's closed form is built
     for output in outputs:
         routes: list[Route] = []
         if output == "tau":
@@ -254,35 +257,32 @@ def route_candidates(robot: RobotSpec | str, dynamics=None, *,
         if output in ("M", "C", "G"):
             method, dyn = closed_from
             name = f"closed_form:{method}"
-            budget = closed_form_budget(routes + cse_list)
-            # C holds the derivatives of M's entries by every joint angle (its Christoffel
-            # symbols): measured, its expansion holds about n times M's terms (4.7 × on the
-            # Puma 560, 6.5 × on the iiwa14)
-            predicted = robot.n * expanded["M"] if "M" in expanded else None
+            budget = closed_form_budget(routes + cse_list, output)
             if prune and output == "C" and "M" in too_large:
                 routes.append(Route(output, name, None, None, 0.0,
                                     "not built: the closed form of M went over its budget ("
                                     + too_large["M"] + ")"))
-            elif prune and output == "C" and predicted is not None and budget is not None \
-                    and CLOSED_FORM_MIN_TERMS < budget < predicted:     # small: always try
-                routes.append(Route(output, name, None, None, 0.0,
-                                    f"not built: predicted to expand to about {predicted} "
-                                    f"terms ({robot.n} × M's {expanded['M']}), over its "
-                                    f"budget of {budget}"))
             else:
-                matrix = _matrix_of(dyn, output)
-
-                def closed(m=matrix, budget=budget):
-                    stats: dict = {}
+                def closed(m=_matrix_of(dyn, output), output=output, budget=budget):
                     try:
-                        program = closed_form_program(
-                            inputs, {output: m}, robot, linear_in=qd if output == "C" else (),
-                            angle_sums=angle_sums, max_terms=budget, stats=stats)
+                        expansion = None
+                        if output == "C" and "M" in expansions:
+                            try:    # C from the Christoffel symbols of M's expansion
+                                expansion = christoffel_expansion(expansions["M"], q, qd,
+                                                                  max_terms=budget)
+                            except TooLarge:
+                                raise
+                            except ValueError:
+                                expansion = None
+                        if expansion is None:
+                            expansion = expand_outputs(inputs, {output: m}, robot,
+                                                       angle_sums=angle_sums, max_terms=budget)
                     except TooLarge as exc:
                         too_large[output] = str(exc)
                         raise
-                    expanded[output] = stats["terms"]
-                    return program
+                    if output == "M":
+                        expansions["M"] = expansion
+                    return expansion.closed_form([output], linear_in=qd if output == "C" else ())
                 routes.append(_timed(output, name, closed))
         result[output] = routes + cse_list
     return result
@@ -297,6 +297,13 @@ def route_candidates(robot: RobotSpec | str, dynamics=None, *,
 #: expands to 5,413 terms and wins with 1,358 operations (661/697) against 2,212 for the
 #: best CSE (1,243/969): 2 would have abandoned it, 3 keeps it.
 CLOSED_FORM_TERMS_PER_OP = 3
+#: C's closed form may hold this many terms per operation of the cheapest route: C is
+#: built from M's expansion (its Christoffel symbols, in seconds), and its Horner form,
+#: factored by the joint rates and CSE'd, shares those symbols between entries, so it
+#: shrinks more than M's. Measured: the Franka Panda's C holds 44,934 terms and wins
+#: with 6,054 operations (3,170/2,884, 7.4 terms per operation) against 7,930 for the
+#: best CSE (4,299/3,631), in 15 s; the Puma 560's holds 1,210 terms for 717.
+CLOSED_FORM_C_TERMS_PER_OP = 10
 #: ... and never below this many terms (small robots: always try).
 CLOSED_FORM_MIN_TERMS = 2000
 
@@ -323,12 +330,13 @@ def cse_backends_for(matrix, backends: Iterable[str] = CSE_BACKENDS) -> tuple[st
     return ("symengine",) if len(nodes) > SYMPY_CSE_NODES else backends
 
 
-def closed_form_budget(routes: Iterable[Route]) -> int | None:
-    """Most terms the closed form may expand to, from the cheapest of *routes*."""
+def closed_form_budget(routes: Iterable[Route], output: str = "M") -> int | None:
+    """Most terms the closed form of *output* may expand to, from the cheapest of *routes*."""
     totals = [r.ops.total for r in routes if r.ops is not None]
     if not totals:
         return None
-    return max(CLOSED_FORM_MIN_TERMS, CLOSED_FORM_TERMS_PER_OP * min(totals))
+    per_op = CLOSED_FORM_C_TERMS_PER_OP if output == "C" else CLOSED_FORM_TERMS_PER_OP
+    return max(CLOSED_FORM_MIN_TERMS, per_op * min(totals))
 
 
 #: sympy's CSE (the slower backend) is run on a method's matrix only when symengine's

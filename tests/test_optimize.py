@@ -346,6 +346,7 @@ def test_c_closed_form_skipped_when_m_goes_over_budget(polar_models, monkeypatch
     robot, models = polar_models
     monkeypatch.setattr(routes_module, "CLOSED_FORM_MIN_TERMS", 0)
     monkeypatch.setattr(routes_module, "CLOSED_FORM_TERMS_PER_OP", 0.05)
+    monkeypatch.setattr(routes_module, "CLOSED_FORM_C_TERMS_PER_OP", 0.05)
     pruned = route_candidates(robot, models, outputs=("M", "C"))
     full = route_candidates(robot, models, outputs=("M", "C"), prune=False)
     closed = {out: next(r for r in routes if r.name.startswith("closed_form"))
@@ -357,20 +358,33 @@ def test_c_closed_form_skipped_when_m_goes_over_budget(polar_models, monkeypatch
     assert _choices(pruned) == _choices(full)
 
 
-def test_c_closed_form_skipped_when_predicted_over_budget(polar_models, monkeypatch):
-    """M's closed form is built; C's (about n × M's terms) is predicted over its budget."""
+@pytest.mark.parametrize("name", ["puma560", "stanford"])
+def test_christoffel_symbols_of_m_are_every_methods_c(name):
+    """C from M's expansion (ring derivatives, prismatic joints too) is the expansion of
+    each method's own C, as polynomials."""
+    from symdyn.optimize import christoffel_expansion, expand_outputs
+    from symdyn.report import _inputs
+    robot = _load(name)
+    for method in METHODS:
+        dyn = symdyn.derive(robot, method)
+        inputs = _inputs(dyn)
+        built = christoffel_expansion(expand_outputs(inputs, {"M": dyn.M}, robot),
+                                      dyn.q, dyn.qd)
+        direct = expand_outputs(inputs, {"C": dyn.C}, robot)
+        for a, b in zip(built.polys["C"], direct.polys["C"]):
+            assert sp.expand(built.ring.to_expr(a) - direct.ring.to_expr(b)) == 0, method
+
+
+def test_c_closed_form_is_built_from_m(polar_models, monkeypatch):
+    """With M's closed form built, C's does not expand the derived C again."""
     import symdyn.routes as routes_module
     robot, models = polar_models
-    budgets = {"M": 10 ** 6, "C": 1}
-    monkeypatch.setattr(routes_module, "CLOSED_FORM_MIN_TERMS", 0)    # the floor: always try
-    monkeypatch.setattr(routes_module, "closed_form_budget",
-                        lambda routes: budgets[next(iter(routes)).output])
-    pruned = route_candidates(robot, models, outputs=("M", "C"))
-    full = route_candidates(robot, models, outputs=("M", "C"), prune=False)
-    closed = {out: next(r for r in routes if r.name.startswith("closed_form"))
-              for out, routes in pruned.items()}
-    assert closed["M"].program is not None
-    assert closed["C"].program is None and closed["C"].note.startswith("not built: predicted")
-    unpruned_c = next(r for r in full["C"] if r.name.startswith("closed_form"))
-    assert unpruned_c.program is None and "exceeds" in unpruned_c.note
-    assert _choices(pruned) == _choices(full)
+    expanded = []
+    original = routes_module.expand_outputs
+    monkeypatch.setattr(routes_module, "expand_outputs",
+                        lambda inputs, outputs, *a, **kw: expanded.append(set(outputs))
+                        or original(inputs, outputs, *a, **kw))
+    candidates = route_candidates(robot, models, outputs=("M", "C"))
+    assert expanded == [{"M"}]
+    closed = next(r for r in candidates["C"] if r.name.startswith("closed_form"))
+    assert_program_equals(closed.program, models, ["C"], robot, states=2)
