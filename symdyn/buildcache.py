@@ -37,6 +37,7 @@ import sympy as sp
 
 from . import __version__
 from .errors import CodegenError
+from .files import stage_files
 from .model import Dynamics
 from .spec import RobotSpec
 
@@ -137,19 +138,12 @@ def _write_entry(folder: Path, files: Mapping[str, str | bytes]) -> Path:
     """Write *files* as the cache entry *folder*, atomically (first complete one wins)."""
     if folder.is_dir():
         return folder
-    folder.parent.mkdir(parents=True, exist_ok=True)
-    staging = Path(tempfile.mkdtemp(prefix=f".{folder.name}.", dir=folder.parent))
+    staging = stage_files(folder, files)
     try:
-        for name, content in files.items():
-            mode = "wb" if isinstance(content, bytes) else "w"
-            with open(staging / name, mode, **({} if mode == "wb" else
-                                              {"encoding": "utf-8", "newline": "\n"})) as fh:
-                fh.write(content)
-        try:
-            os.rename(staging, folder)
-        except OSError:
-            if not folder.is_dir():
-                raise
+        os.rename(staging, folder)
+    except OSError:
+        if not folder.is_dir():
+            raise
     finally:
         shutil.rmtree(staging, ignore_errors=True)
     return folder

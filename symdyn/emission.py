@@ -378,8 +378,8 @@ def cheapest_emission(robot, models: Mapping[str, Dynamics] | None = None, *,
         if method not in models:
             say(f"deriving {spec.name} by {method}")
             models[method] = derive(spec, method)
-    say("choosing the cheapest route of every function")
-    candidates = route_candidates(spec, models)
+    candidates = route_candidates(
+        spec, models, progress=lambda output: say(f"choosing the cheapest route of {output}"))
     best = {output: cheapest_route(candidates[output]) for output in OUTPUTS}
     dyn = models["newton_euler"]
     merged = merge_programs({name: best[name].program for name in OUTPUTS})

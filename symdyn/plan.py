@@ -243,8 +243,8 @@ def write_table(rows: list[dict], out: str | Path, extra: dict[str, bytes | str]
     (``results.*``, ``*.png``, ``*.svg``), so a mistyped path deletes nothing else.
     """
     import shutil
-    import tempfile
-    import uuid
+
+    from .files import replace_directory, stage_files
 
     files = {"results.csv": table_text(rows, "csv"), "results.json": table_text(rows, "json")}
     files.update(extra or {})
@@ -258,21 +258,9 @@ def write_table(rows: list[dict], out: str | Path, extra: dict[str, bytes | str]
         if foreign:
             raise PlanError(f"holds files symdyn identify did not write ({', '.join(foreign[:3])})"
                             "; give an empty or new directory", source=str(out))
-    target.parent.mkdir(parents=True, exist_ok=True)
-    staging = Path(tempfile.mkdtemp(prefix=f".{target.name}.", dir=target.parent))
+    staging = stage_files(target, files)
     try:
-        for name, content in files.items():
-            mode = "wb" if isinstance(content, bytes) else "w"
-            with open(staging / name, mode, **({} if mode == "wb" else
-                                              {"encoding": "utf-8", "newline": "\n"})) as fh:
-                fh.write(content)
-        if target.exists():
-            old = target.parent / f".{target.name}.{uuid.uuid4().hex}.old"
-            os.rename(target, old)
-            os.rename(staging, target)
-            shutil.rmtree(old, ignore_errors=True)
-        else:
-            os.rename(staging, target)
+        replace_directory(staging, target)
     except BaseException:
         shutil.rmtree(staging, ignore_errors=True)
         raise

@@ -174,8 +174,8 @@ def _matrix_of(dyn: Dynamics, output: str) -> sp.Matrix:
 def route_candidates(robot: RobotSpec | str, dynamics=None, *,
                      outputs: Iterable[str] = OUTPUTS, angle_sums: str = ANGLE_SUMS,
                      passes: bool = False, cse_routes: bool = True,
-                     cse_backends: Iterable[str] = CSE_BACKENDS, prune: bool = True
-                     ) -> dict[str, list[Route]]:
+                     cse_backends: Iterable[str] = CSE_BACKENDS, prune: bool = True,
+                     progress=None) -> dict[str, list[Route]]:
     """Every route tried for each output, with its Program, count and time.
 
     Parameters
@@ -207,6 +207,8 @@ def route_candidates(robot: RobotSpec | str, dynamics=None, *,
         built, C's is built from M's expansion by those derivatives
         (:func:`~symdyn.optimize.christoffel_expansion`), not by expanding the
         derived C again.
+    progress : callable, optional
+        Called with each output's name before its routes are built.
 
     Returns
     -------
@@ -231,7 +233,9 @@ def route_candidates(robot: RobotSpec | str, dynamics=None, *,
     result: dict[str, list[Route]] = {}
     too_large: dict[str, str] = {}       # outputs whose closed form went over budget
     expansions: dict = {}                # M's expansion, from which C's closed form is built
+    say = progress or (lambda message: None)
     for output in outputs:
+        say(output)
         routes: list[Route] = []
         if output == "tau":
             routes.append(_timed(output, "newton_euler_program",

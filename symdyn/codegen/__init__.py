@@ -29,8 +29,6 @@ import json
 import os
 import re
 import shutil
-import tempfile
-import uuid
 from pathlib import Path
 from typing import Callable, Iterable, Mapping
 
@@ -38,6 +36,7 @@ from .. import __version__
 from ..emission import (Emission, build_program, cheapest_emission, method_emission,
                         program_inputs)
 from ..errors import CodegenError
+from ..files import replace_directory, stage_files
 from ..model import Dynamics
 from ..program import Program
 from ..report import emission_report
@@ -179,28 +178,13 @@ def write_directory(out: str | Path, files: Mapping[str, str], name: str) -> lis
             raise CodegenError(f"{shown} already holds files symdyn did not write for {name} "
                                f"({', '.join(foreign[:5])}{' …' if len(foreign) > 5 else ''}); "
                                "give an empty or new directory as --out")
-    parent = out.parent
     try:
-        parent.mkdir(parents=True, exist_ok=True)
-        staging = Path(tempfile.mkdtemp(prefix=f".{out.name}.", suffix=".tmp", dir=parent))
+        staging = stage_files(out, files, suffix=".tmp")
     except OSError as exc:
         raise CodegenError(f"cannot create {shown}: {exc.strerror or exc}") from None
-    old = parent / f".{out.name}.{uuid.uuid4().hex}.old"
     try:
-        for file_name in sorted(files):
-            with open(staging / file_name, "w", encoding="utf-8", newline="\n") as handle:
-                handle.write(files[file_name])
         os.chmod(staging, 0o777 & ~_umask())
-        if out.exists():
-            os.rename(out, old)
-            try:
-                os.rename(staging, out)
-            except BaseException:
-                os.rename(old, out)
-                raise
-            shutil.rmtree(old, ignore_errors=True)
-        else:
-            os.rename(staging, out)
+        replace_directory(staging, out)
     except OSError as exc:
         shutil.rmtree(staging, ignore_errors=True)
         raise CodegenError(f"cannot write {shown}: {exc.strerror or exc}") from None
