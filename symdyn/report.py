@@ -143,7 +143,8 @@ def emission_report(emission) -> dict:
       ``route`` and the ``method`` behind it;
     * ``methods`` — per derivation made and term, ``raw`` (the derived matrix as
       it is) and ``cse`` (that matrix's own plain CSE, the route ``cse:<method>``);
-    * ``routes`` — every route tried per function, with its count;
+    * ``routes`` — every route tried per function, with its count, and a note
+      where the route was not built or built in part (sympy's CSE not tried);
     * ``cost_model`` — how routes are ranked (:mod:`symdyn.trigcost`).
 
     Parameters
@@ -191,8 +192,9 @@ def emission_report(emission) -> dict:
     data["methods"] = methods
     data.update(convention=robot.convention, joints=robot.joint_types,
                 parameters=[p.name for p in emission.dyn.params])
-    data["routes"] = {name: [{"route": r.name, **(_counts(r.ops) if r.ops is not None
-                                                   else {"note": r.note})}
+    data["routes"] = {name: [{"route": r.name,
+                              **(_counts(r.ops) if r.ops is not None else {}),
+                              **({"note": r.note} if r.note or r.ops is None else {})}
                              for r in routes]
                       for name, routes in emission.candidates.items()}
     data["cost_model"] = {
@@ -508,7 +510,8 @@ def report_markdown(report: Mapping) -> str:
                   "|---|---|---|---|"]
         for name, entries in routes.items():
             for entry in entries:
-                ops = _cell(entry) if "mul" in entry else entry.get("note", "")
+                ops = "; ".join(part for part in (_cell(entry) if "mul" in entry else "",
+                                                  entry.get("note", "")) if part)
                 seconds = f"{entry['seconds']:.2f}" if "seconds" in entry else "–"
                 lines.append(f"| {name} | {entry['route']} | {ops} | {seconds} |")
     model = report.get("cost_model")
