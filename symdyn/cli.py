@@ -262,7 +262,7 @@ def show(state: _State, robot: str, term: str, entry, method: str, latex: bool, 
     from .display import render_term, robot_info
     from .methods import derive
     from .opcount import count_ops
-    from .simplify import pythagoras_normal_form
+    from .optimize import normal_forms
     with _user_errors(state):
         spec = load_robot(robot, strict=strict, base=base, tip=tip)
         if dh:
@@ -277,8 +277,13 @@ def show(state: _State, robot: str, term: str, entry, method: str, latex: bool, 
         dyn = derive(spec, method)
         matrix = dyn.terms()[term]
         rates = list(dyn.qdd) + list(dyn.qd)
-        tidy = matrix.applyfunc(lambda e: sp.collect(pythagoras_normal_form(e), rates)
-                                if count_ops(e).total < SHOW_LIMIT else e)
+        wanted = [(i, j) for i in range(matrix.rows) for j in range(matrix.cols)
+                  if (index is None or (i, j) == index)
+                  and count_ops(matrix[i, j]).total < SHOW_LIMIT]
+        inputs = {"q": dyn.q, "qd": dyn.qd, "qdd": dyn.qdd, "params": dyn.params}
+        tidy = sp.Matrix(matrix)
+        for key, form in zip(wanted, normal_forms([matrix[k] for k in wanted], inputs, spec)):
+            tidy[key] = sp.collect(form, rates)
         click.echo(render_term(tidy, term, entry=index, latex=latex,
                                what=f"{term} of {spec.name} by {method}"))
 

@@ -54,7 +54,8 @@ from .spec import RobotSpec
 from .trigcost import weighted_cost
 from .trigring import TooLarge, TrigRing, _constant_atoms, _fresh, _make_ring, _trig_angles
 
-__all__ = ["closed_form_program", "expand_outputs", "christoffel_expansion", "Expansion", "polish_program", "merge_programs", "program_cse",
+__all__ = ["closed_form_program", "expand_outputs", "christoffel_expansion", "Expansion",
+           "normal_forms", "polish_program", "merge_programs", "program_cse",
            "fold_piecewise_constants", "TooLarge", "CSE_BACKENDS", "ANGLE_SUMS"]
 
 #: Fast CSE backends (``sympy_basic`` takes a minute on the Puma's C).
@@ -683,3 +684,31 @@ def christoffel_expansion(expansion: Expansion, q, qd, *, max_terms: int | None 
             if max_terms is not None and total > max_terms:
                 raise TooLarge(f"the expanded form exceeds {max_terms} terms")
     return expansion.with_output("C", c, (n, n))
+
+
+def normal_forms(entries, inputs: Mapping, robot: RobotSpec | None = None) -> list[sp.Expr]:
+    """Each expression of *entries* expanded, with ``cos² = 1 − sin²`` applied throughout.
+
+    The same expressions as :func:`symdyn.simplify.pythagoras_normal_form` (the normal
+    form is unique), computed in the polynomial ring with one memo of the shared
+    subexpressions: the Puma 560's Lagrange M takes 0.2 s instead of 48 s. Falls back
+    to :func:`~symdyn.simplify.pythagoras_normal_form` for what is not polynomial in
+    the sines, cosines and inputs.
+
+    Examples
+    --------
+    >>> x = sp.Symbol("x")
+    >>> normal_forms([sp.sin(x)**2 * (1 + sp.cos(x)) + sp.cos(x)**3], {"q": (x,)})
+    [sin(x)**2 + cos(x)]
+    """
+    from .simplify import pythagoras_normal_form
+
+    entries = [sp.sympify(e) for e in entries]
+    try:
+        expansion = expand_outputs(inputs, {"E": sp.Matrix(len(entries), 1, entries)}, robot,
+                                   angle_sums="none")
+    except ValueError:
+        return [pythagoras_normal_form(e) for e in entries]
+    ring = expansion.ring
+    trig = dict(expansion.trig_assignments)
+    return [ring.restore(ring.to_expr(p)).xreplace(trig) for p in expansion.polys["E"]]
