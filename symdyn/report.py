@@ -23,7 +23,8 @@ report``) is the same data for the same emission, extended:
 * ``routes`` — every route tried per emitted function;
 * ``cost_model`` — how routes are ranked (:mod:`symdyn.trigcost`);
 * ``symdyn report`` only: ``times_s`` (derivation time of every method derived),
-  ``simplification_times_s``, ``routes_time_s``, per-route ``seconds``,
+  ``simplification_times_s``, ``simplified_notes`` (why a method's simplified counts
+  were not computed), ``routes_time_s``, per-route ``seconds``,
   ``tau_variants`` (tau without motors and friction, with motor inertia only,
   and as emitted), ``symbolic_parameters``, ``emitted_check``, ``literature``.
 
@@ -223,8 +224,15 @@ def _zero_qdd(obj, qdd):
     return substitute(obj, zero, memo)
 
 
+#: The per-method ``simplified`` counts are given up (with a note) once the expansion
+#: of M, C and G holds more terms than this: a generic arm's C expands to millions.
+#: The Puma 560 with all 60 parameters symbolic holds about 31,000 (45 s for Lagrange's),
+#: the Franka Panda about 50,000.
+SIMPLIFIED_MAX_TERMS = 60_000
+
+
 def _simplified_counts(dyn: Dynamics, robot: RobotSpec, solve: OpCount,
-                       cache: dict | None = None) -> tuple[dict, float]:
+                       cache: dict | None = None) -> tuple[dict, float, str | None]:
     """Per term the ``simplified`` count (per-entry closed form) and the ``qdd`` estimate.
 
     M, C and G of the method are expanded together (one ring, one memo of
@@ -234,8 +242,10 @@ def _simplified_counts(dyn: Dynamics, robot: RobotSpec, solve: OpCount,
     where expanding tau again took longer than M, C and G together. *cache* is
     passed to :meth:`symdyn.optimize.Expansion.closed_form`: a method whose
     expanded matrices equal another's is given the Horner forms already built.
+    The third value says why the counts were not computed (None when they were).
     """
     from .optimize import expand_outputs, fold_piecewise_constants
+    from .trigring import TooLarge
 
     start = time.perf_counter()
     inputs = _inputs(dyn)
@@ -244,10 +254,16 @@ def _simplified_counts(dyn: Dynamics, robot: RobotSpec, solve: OpCount,
     terms = dyn.terms()
     friction = dyn.F.applyfunc(fold_piecewise_constants)
     simple: dict = {"F": Program(inputs, (), {"F": friction})}
+    note = None
     try:
-        expansion = expand_outputs(inputs, {k: terms[k] for k in ("M", "C", "G")}, robot)
+        expansion = expand_outputs(inputs, {k: terms[k] for k in ("M", "C", "G")}, robot,
+                                   max_terms=SIMPLIFIED_MAX_TERMS)
+    except TooLarge as exc:
+        expansion, note = None, (f"not computed: {exc} "
+                                 "(symdyn.report.SIMPLIFIED_MAX_TERMS)")
     except (ValueError, ProgramError):
         expansion = None        # not polynomial in the sines and cosines: not simplified
+        note = "not computed: not polynomial in the sines, cosines and inputs"
     if expansion is not None:
         m, c, g = (expansion.polys[k] for k in ("M", "C", "G"))
         reduce = expansion.ring.reduce
@@ -274,7 +290,7 @@ def _simplified_counts(dyn: Dynamics, robot: RobotSpec, solve: OpCount,
         entry["simplified"] = _counts(None)
     entry["note"] = "estimate: this method's M + h + dense LDLᵀ solve, h = tau(q, qd, 0)"
     out["qdd"] = entry
-    return out, time.perf_counter() - start
+    return out, time.perf_counter() - start, note
 
 
 # ------------------------------------------------------------------ checks
@@ -379,11 +395,14 @@ def operation_report(robot: RobotSpec | str, *, methods: Iterable[str] = METHODS
         if not simplified:
             break
         say(f"counting {method}: simplified")
-        counts, seconds = _simplified_counts(models[method], robot, solve_ops, closed_forms)
+        counts, seconds, note = _simplified_counts(models[method], robot, solve_ops,
+                                                   closed_forms)
         own = report["methods"].setdefault(method, {})
         for term, entry in counts.items():
             own.setdefault(term, {}).update(entry)
         simplification_times[method] = round(seconds, 3)
+        if note:
+            report.setdefault("simplified_notes", {})[method] = note
     report["times_s"] = {m: round(models[m].time_s, 3) for m in models}
     report["simplification_times_s"] = simplification_times
     if routes_time is not None:
@@ -495,6 +514,8 @@ def report_markdown(report: Mapping) -> str:
             if entry:
                 lines.append(f"| {method} | {name} | {_cell(entry.get('raw'))} | "
                              f"{_cell(entry.get('simplified'))} | {_cell(entry.get('cse'))} |")
+    for method, note in report.get("simplified_notes", {}).items():
+        lines.append(f"\nSimplified counts of {method}: {note}.")
     times = report.get("times_s", {})
     if times:
         simp = report.get("simplification_times_s", {})

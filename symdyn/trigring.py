@@ -490,20 +490,29 @@ def _constant_atoms(exprs, skip: Mapping | None = None) -> dict[sp.Expr, sp.Symb
     *skip* (sines and cosines named elsewhere) are not looked into."""
     found = {}
     skip = skip or {}
-    seen: set[int] = set()
-    stack = [sp.sympify(e) for e in exprs]
-    while stack:                    # one walk (by identity) over all of them
-        node = stack.pop()
-        if id(node) in seen:
+    # one walk over all of them, by identity, deciding bottom-up whether a node is
+    # constant (asking each node for its free_symbols walks its whole subtree again)
+    constant: dict[int, bool] = {}
+    stack = [(sp.sympify(e), False) for e in exprs]
+    while stack:
+        node, children_done = stack.pop()
+        key = id(node)
+        if key in constant:
             continue
-        seen.add(id(node))
-        if skip and type(node) in (sp.sin, sp.cos) and node in skip:
+        if not children_done:
+            if node.is_Symbol or (skip and type(node) in (sp.sin, sp.cos) and node in skip):
+                constant[key] = False
+            elif not node.args:
+                constant[key] = True
+                if isinstance(node, (sp.NumberSymbol, sp.Float)):
+                    found[node] = None
+            else:
+                stack.append((node, True))
+                stack.extend((arg, False) for arg in node.args if id(arg) not in constant)
             continue
-        stack.extend(node.args)
-        if node.is_Rational or node.is_Symbol or node.free_symbols:
-            continue
-        if isinstance(node, (sp.NumberSymbol, sp.Float)) or node.is_Pow \
-                or isinstance(node, sp.Function):
+        constant[key] = all(constant[id(arg)] for arg in node.args)
+        if constant[key] and not node.is_Rational and (
+                node.is_Pow or isinstance(node, (sp.Function, sp.NumberSymbol, sp.Float))):
             found[node] = None
     return {atom: sp.Symbol(f"_k{k}") for k, atom in
             enumerate(sorted(found, key=default_sort_key))}

@@ -131,3 +131,16 @@ def test_markdown(twolink_report):
     for heading in ("## Emitted code", "## Per method", "## Times", "## Literature"):
         assert heading in text
     assert "| lagrange | M |" in text and "Kane & Levinson 1983" in text
+
+
+def test_simplified_counts_give_up_with_a_note(monkeypatch):
+    """An expansion over the limit is not computed: the report says so, and is complete."""
+    import symdyn.report as report_module
+    monkeypatch.setattr(report_module, "SIMPLIFIED_MAX_TERMS", 3)
+    report = operation_report("twolink", symbolic_variant=False, check_states=1)
+    assert set(report["simplified_notes"]) == set(METHODS)
+    assert all("exceeds 3 terms" in note for note in report["simplified_notes"].values())
+    for method in METHODS:
+        assert report["methods"][method]["M"]["simplified"]["mul"] is None
+        assert report["methods"][method]["M"]["cse"]["mul"] > 0
+    assert "Simplified counts of kane: not computed" in report_markdown(report)
