@@ -117,6 +117,12 @@ def hoist_power_bases(program: Program, prefix: str = "tp") -> Program:
     >>> p = hoist_power_bases(Program({"x": (a, b)}, [(t0, (a + b) ** 2)], {"y": t0 + a}))
     >>> p.assignments
     ((tp0, a + b), (t0, tp0**2))
+
+    A constant power is left alone: the printers fold it into one number.
+
+    >>> hoist_power_bases(Program({"x": (a,)}, [(t0, a * sp.cos(sp.Rational(3, 10)) ** 2)],
+    ...                           {"y": t0})).assignments
+    ((t0, a*cos(3/10)**2),)
     """
     taken = {s.name for s in program.input_symbols} | {t.name for t in program.temporaries}
     counter = [0]
@@ -133,6 +139,8 @@ def hoist_power_bases(program: Program, prefix: str = "tp") -> Program:
         exp = node.exp
         if not node.is_Pow or node.base.is_Atom or not exp.is_Rational:
             return False
+        if not node.free_symbols:
+            return False        # a constant: the printers fold it to one number
         if exp.is_Integer:
             return abs(int(exp)) >= 2
         return exp.q == 2 and abs(exp.p) >= 3
@@ -363,8 +371,8 @@ def cheapest_emission(robot, models: Mapping[str, Dynamics] | None = None, *,
     Examples
     --------
     >>> emission = cheapest_emission("twolink")
-    >>> emission.routes["tau"], emission.methods["M"]
-    ('newton_euler_program', 'lagrange')
+    >>> emission.routes["tau"], emission.routes["M"], emission.methods["G"]
+    ('newton_euler_program', 'newton_euler_crba', 'lagrange')
     """
     from .methods import derive
     from .optimize import merge_programs

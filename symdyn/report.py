@@ -157,7 +157,7 @@ def emission_report(emission) -> dict:
     >>> from symdyn.emission import cheapest_emission
     >>> data = emission_report(cheapest_emission("twolink"))
     >>> data["emitted"]["M"]["route"], data["methods"]["kane"]["M"]["cse"]["mul"] > 0
-    ('closed_form:lagrange', True)
+    ('newton_euler_crba', True)
     """
     from .optimize import _finish_trig, fold_piecewise_constants
     from .routes import _best_cse

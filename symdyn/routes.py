@@ -11,6 +11,9 @@ computed several ways; this module builds the candidates, counts them with
     :func:`~symdyn.optimize.polish_program` and :func:`~symdyn.optimize.program_cse`
     (the route of ``tau`` and of the bias ``h = tau(q, qd, 0)``; with qd = qdd = 0
     it gives ``G``);
+``newton_euler_crba``
+    ``M`` by the customised composite-rigid-body algorithm of
+    :mod:`symdyn.methods.crba_program` (the same frames and folding), polished;
 ``newton_euler_passes``
     ``M`` column by column from unit-acceleration passes of the same recursion
     (for comparison, on request);
@@ -56,7 +59,7 @@ from .trigcost import weighted_cost
 from .trigring import TooLarge
 
 __all__ = ["Route", "OUTPUTS", "emission_program", "route_programs", "route_candidates",
-           "tau_program", "solve_cost", "cheapest_route", "closed_form_budget"]
+           "tau_program", "crba_program", "solve_cost", "cheapest_route", "closed_form_budget"]
 
 #: The functions an emission Program computes, in order.
 OUTPUTS = ("M", "C", "G", "F", "tau")
@@ -142,6 +145,23 @@ def tau_program(robot: RobotSpec, *, motor: bool = True, friction: bool = True,
     return _inline_atoms(program_cse(program)).prune()
 
 
+def crba_program(robot: RobotSpec, *, motor: bool = True,
+                 angle_sums: str = ANGLE_SUMS) -> Program:
+    """M by the customised composite-rigid-body algorithm, polished (the route
+    ``newton_euler_crba``; see :mod:`symdyn.methods.crba_program`).
+
+    Examples
+    --------
+    >>> from symdyn.opcount import count_ops
+    >>> count_ops(crba_program(load_robot("twolink"))).div
+    0
+    """
+    from .methods.crba_program import mass_matrix_program
+    program = polish_program(mass_matrix_program(robot, motor=motor), robot,
+                             angle_sums=angle_sums)
+    return _inline_atoms(program_cse(program)).prune()
+
+
 def _mass_matrix_passes(robot: RobotSpec, angle_sums: str) -> Program:
     """M column by column from unit-acceleration Newton–Euler passes (lower triangle)."""
     n = robot.n
@@ -197,16 +217,14 @@ def route_candidates(robot: RobotSpec | str, dynamics=None, *,
     cse_backends : iterable of str
         Backends of the plain CSE routes.
     prune : bool
-        Skip the routes that cannot win by the two cost rules below (False builds
-        everything, for measuring the rules): sympy's CSE of a matrix whose
-        symengine CSE costs more than :data:`SYMPY_CSE_MARGIN` times the best
-        route built so far, and the closed form of ``C`` when that of ``M`` went
-        over its budget (:data:`CLOSED_FORM_TERMS_PER_OP`): C's expansion holds
-        the derivatives of M's expanded entries by every joint angle (its
-        Christoffel symbols), so it is larger still. When M's closed form is
-        built, C's is built from M's expansion by those derivatives
+        Skip sympy's CSE of a matrix whose symengine CSE costs more than
+        :data:`SYMPY_CSE_MARGIN` times the best route built so far (False builds
+        it anyway, for measuring the rule). Every closed form is given up past its
+        budget of terms (:func:`closed_form_budget`), a rule on cost, not on time.
+        C's closed form is built from M's expansion by differentiating it
         (:func:`~symdyn.optimize.christoffel_expansion`), not by expanding the
-        derived C again.
+        derived C again; it is not built when M's expansion is over 1/n of C's
+        budget, as C holds about n times M's terms.
     progress : callable, optional
         Called with each output's name before its routes are built.
 
@@ -231,7 +249,6 @@ def route_candidates(robot: RobotSpec | str, dynamics=None, *,
     inputs = _inputs_of(robot)
     q, qd = (list(s) for s in joint_symbols(robot.n)[:2])
     result: dict[str, list[Route]] = {}
-    too_large: dict[str, str] = {}       # outputs whose closed form went over budget
     expansions: dict = {}                # M's expansion, from which C's closed form is built
     say = progress or (lambda message: None)
     for output in outputs:
@@ -247,6 +264,9 @@ def route_candidates(robot: RobotSpec | str, dynamics=None, *,
             routes.append(_timed(output, "newton_euler_program", lambda: tau_program(
                 robot, velocity=False, acceleration=False, motor=False, friction=False,
                 output="G", angle_sums=angle_sums)))
+        if output == "M":
+            routes.append(_timed(output, "newton_euler_crba",
+                                 lambda: crba_program(robot, angle_sums=angle_sums)))
         if output == "M" and passes:
             routes.append(_timed(output, "newton_euler_passes",
                                  lambda: _mass_matrix_passes(robot, angle_sums)))
@@ -260,36 +280,46 @@ def route_candidates(robot: RobotSpec | str, dynamics=None, *,
                                    routes, margin=SYMPY_CSE_MARGIN if prune else None)
         if output in ("M", "C", "G"):
             method, dyn = closed_from
-            name = f"closed_form:{method}"
             budget = closed_form_budget(routes + cse_list, output)
-            if prune and output == "C" and "M" in too_large:
-                routes.append(Route(output, name, None, None, 0.0,
-                                    "not built: the closed form of M went over its budget ("
-                                    + too_large["M"] + ")"))
-            else:
-                def closed(m=_matrix_of(dyn, output), output=output, budget=budget):
-                    try:
-                        expansion = None
-                        if output == "C" and "M" in expansions:
-                            try:    # C from the Christoffel symbols of M's expansion
-                                expansion = christoffel_expansion(expansions["M"], q, qd,
-                                                                  max_terms=budget)
-                            except TooLarge:
-                                raise
-                            except ValueError:
-                                expansion = None
-                        if expansion is None:
-                            expansion = expand_outputs(inputs, {output: m}, robot,
-                                                       angle_sums=angle_sums, max_terms=budget)
-                    except TooLarge as exc:
-                        too_large[output] = str(exc)
-                        raise
-                    if output == "M":
-                        expansions["M"] = expansion
-                    return expansion.closed_form([output], linear_in=qd if output == "C" else ())
-                routes.append(_timed(output, name, closed))
+            routes.append(_timed(output, f"closed_form:{method}", lambda output=output,
+                                 budget=budget: _closed_form_route(
+                                     output, dyn, inputs, robot, q, qd, budget, angle_sums,
+                                     expansions)))
         result[output] = routes + cse_list
     return result
+
+
+def _closed_form_route(output, dyn, inputs, robot, q, qd, budget, angle_sums,
+                       expansions: dict) -> Program:
+    """The closed form of *output* (M, C or G) of *dyn*, within *budget* terms.
+
+    C is built from M's expansion (:func:`~symdyn.optimize.christoffel_expansion`):
+    the one M's closed form made, or else one made here, given up past
+    ``budget / n`` terms (C holds the derivatives of M's entries by every joint
+    angle: about n times M's terms, 4.7 × on the Puma 560, 8.3 × on the Panda).
+    """
+    if output == "C":
+        if "M" not in expansions:
+            cap = max(CLOSED_FORM_MIN_TERMS, budget // robot.n) if budget is not None else None
+            try:
+                expansions["M"] = expand_outputs(inputs, {"M": _matrix_of(dyn, "M")}, robot,
+                                                 angle_sums=angle_sums, max_terms=cap)
+            except TooLarge as exc:
+                raise TooLarge(f"not built: M's {exc} ({robot.n} × that would be over "
+                               f"C's budget of {budget})") from None
+        try:
+            expansion = christoffel_expansion(expansions["M"], q, qd, max_terms=budget)
+        except TooLarge:
+            raise
+        except ValueError:      # an angle of several joints: expand the derived C
+            expansion = expand_outputs(inputs, {"C": _matrix_of(dyn, "C")}, robot,
+                                       angle_sums=angle_sums, max_terms=budget)
+        return expansion.closed_form(["C"], linear_in=qd)
+    expansion = expand_outputs(inputs, {output: _matrix_of(dyn, output)}, robot,
+                               angle_sums=angle_sums, max_terms=budget)
+    if output == "M":
+        expansions["M"] = expansion
+    return expansion.closed_form([output])
 
 
 #: The closed form is abandoned once its expansion holds more terms than this many

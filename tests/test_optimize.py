@@ -122,6 +122,29 @@ def test_expansions_of_every_method_are_one_polynomial(puma):
     assert_program_equals(programs["kane"], models, ["C"], robot, states=2)
 
 
+@pytest.mark.parametrize("name", ["twolink", "stanford", "puma560", "cmu3", "ur5e", "panda",
+                                  "generic4-standard", "generic4-modified"])
+def test_crba_program_is_every_methods_m(name):
+    """The composite-rigid-body program (standard, modified and URDF frames, prismatic
+    joints, motors, an axisymmetric end) equals M of every derivation, to 30 digits."""
+    from symdyn.methods.crba_program import mass_matrix_program
+    if name.startswith("generic"):
+        import sys
+        from pathlib import Path
+        sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+        from generic_arms import generic_arm_text
+        n, convention = int(name[7]), name.split("-")[1]
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            robot = load_spec_text(generic_arm_text(n, convention=convention))
+    else:
+        robot = _load(name)
+    models = {m: symdyn.derive(robot, m) for m in ("lagrange", "newton_euler")}
+    program = mass_matrix_program(robot)
+    assert set(program.input_symbols) >= set(models["lagrange"].q)
+    assert_program_equals(program, models, ["M"], robot, states=2)
+
+
 def test_puma_tau_target():
     robot = _load("puma560")
     rigid = count_ops(tau_program(robot.without_motors()))
@@ -341,7 +364,8 @@ def test_pruning_keeps_the_unpruned_choice(polar_models):
     assert not any("not tried" in r.note for routes in full.values() for r in routes)
 
 
-def test_c_closed_form_skipped_when_m_goes_over_budget(polar_models, monkeypatch):
+def test_c_closed_form_skipped_when_m_expands_over_its_share(polar_models, monkeypatch):
+    """C holds about n times M's terms: past 1/n of C's budget M is not expanded for it."""
     import symdyn.routes as routes_module
     robot, models = polar_models
     monkeypatch.setattr(routes_module, "CLOSED_FORM_MIN_TERMS", 0)
@@ -352,10 +376,22 @@ def test_c_closed_form_skipped_when_m_goes_over_budget(polar_models, monkeypatch
     closed = {out: next(r for r in routes if r.name.startswith("closed_form"))
               for out, routes in pruned.items()}
     assert closed["M"].program is None and "exceeds" in closed["M"].note
-    assert closed["C"].program is None and closed["C"].note.startswith("not built")
-    unpruned_c = next(r for r in full["C"] if r.name.startswith("closed_form"))
-    assert unpruned_c.program is None and "exceeds" in unpruned_c.note
+    assert closed["C"].program is None and closed["C"].note.startswith("not built: M's")
     assert _choices(pruned) == _choices(full)
+
+
+def test_c_closed_form_needs_m_expansion_not_m_closed_form(polar_models, monkeypatch):
+    """M's closed form over its own budget (the CRBA route is cheaper) still leaves C's."""
+    import symdyn.routes as routes_module
+    robot, models = polar_models
+    monkeypatch.setattr(routes_module, "CLOSED_FORM_MIN_TERMS", 0)
+    monkeypatch.setattr(routes_module, "CLOSED_FORM_TERMS_PER_OP", 0.05)
+    candidates = route_candidates(robot, models, outputs=("M", "C"))
+    closed = {out: next(r for r in routes if r.name.startswith("closed_form"))
+              for out, routes in candidates.items()}
+    assert closed["M"].program is None
+    assert closed["C"].program is not None
+    assert_program_equals(closed["C"].program, models, ["C"], robot, states=2)
 
 
 @pytest.mark.parametrize("name", ["puma560", "stanford"])

@@ -10,8 +10,8 @@
  * 7 x 7, row-major: M[i*7 + j].
  *
  * Operation counts of the code below (symdyn.opcount), derivation and route:
- *   iiwa14_M    230 mul, 191 add, 0 div; calls: cos 5, sin 5
- *       from lagrange, route closed_form:lagrange
+ *   iiwa14_M    164 mul, 123 add, 0 div; calls: cos 5, sin 5
+ *       from newton_euler, route newton_euler_crba
  *   iiwa14_C    1351 mul, 1014 add, 0 div; calls: cos 5, sin 5
  *       from lagrange, route closed_form:lagrange
  *   iiwa14_G    44 mul, 23 add, 0 div; calls: cos 5, sin 5
@@ -20,8 +20,8 @@
  *       from model, route cse:model
  *   iiwa14_tau  282 mul, 234 add, 0 div; calls: cos 5, sin 5
  *       from newton_euler, route newton_euler_program
- *   iiwa14_qdd  627 mul, 511 add, 7 div; calls: cos 5, sin 5
- *       from lagrange M, newton_euler tau, route ldlt(M, tau at qdd=0)
+ *   iiwa14_qdd  562 mul, 443 add, 7 div; calls: cos 5, sin 5
+ *       from newton_euler M, newton_euler tau, route ldlt(M, tau at qdd=0)
  */
 #ifndef IIWA14_H
 #define IIWA14_H
@@ -33,7 +33,7 @@ extern "C" {
 /** Number of joints. */
 #define IIWA14_N 7
 
-/** joint-space inertia matrix M(q), motor inertia included; 230 mul, 191 add, 0 div; calls: cos 5, sin 5. */
+/** joint-space inertia matrix M(q), motor inertia included; 164 mul, 123 add, 0 div; calls: cos 5, sin 5. */
 void iiwa14_M(const double *q, double *M);
 /** Coriolis/centrifugal matrix C(q, qd) (Christoffel form, C qd = velocity terms); 1351 mul, 1014 add, 0 div; calls: cos 5, sin 5. */
 void iiwa14_C(const double *q, const double *qd, double *C);
@@ -43,7 +43,7 @@ void iiwa14_G(const double *q, double *G);
 void iiwa14_F(const double *qd, double *F);
 /** inverse dynamics tau = M qdd + C qd + G + F; 282 mul, 234 add, 0 div; calls: cos 5, sin 5. */
 void iiwa14_tau(const double *q, const double *qd, const double *qdd, double *tau);
-/** forward dynamics qdd = M^-1 (tau - C qd - G - F), by an unrolled LDL^T solve; 627 mul, 511 add, 7 div; calls: cos 5, sin 5. */
+/** forward dynamics qdd = M^-1 (tau - C qd - G - F), by an unrolled LDL^T solve; 562 mul, 443 add, 7 div; calls: cos 5, sin 5. */
 void iiwa14_qdd(const double *q, const double *qd, const double *tau, double *qdd);
 
 #ifdef __cplusplus

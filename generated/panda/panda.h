@@ -10,8 +10,8 @@
  * 7 x 7, row-major: M[i*7 + j].
  *
  * Operation counts of the code below (symdyn.opcount), derivation and route:
- *   panda_M    661 mul, 697 add, 0 div; calls: cos 6, sin 6
- *       from lagrange, route closed_form:lagrange
+ *   panda_M    230 mul, 189 add, 0 div; calls: cos 6, sin 6
+ *       from newton_euler, route newton_euler_crba
  *   panda_C    3161 mul, 2878 add, 0 div; calls: cos 6, sin 6
  *       from lagrange, route closed_form:lagrange
  *   panda_G    71 mul, 45 add, 0 div; calls: cos 6, sin 6
@@ -20,8 +20,8 @@
  *       from model, route cse:model
  *   panda_tau  400 mul, 362 add, 0 div; calls: cos 6, sin 6
  *       from newton_euler, route newton_euler_program
- *   panda_qdd  1175 mul, 1143 add, 7 div; calls: cos 6, sin 6
- *       from lagrange M, newton_euler tau, route ldlt(M, tau at qdd=0)
+ *   panda_qdd  744 mul, 635 add, 7 div; calls: cos 6, sin 6
+ *       from newton_euler M, newton_euler tau, route ldlt(M, tau at qdd=0)
  */
 #ifndef PANDA_H
 #define PANDA_H
@@ -33,7 +33,7 @@ extern "C" {
 /** Number of joints. */
 #define PANDA_N 7
 
-/** joint-space inertia matrix M(q), motor inertia included; 661 mul, 697 add, 0 div; calls: cos 6, sin 6. */
+/** joint-space inertia matrix M(q), motor inertia included; 230 mul, 189 add, 0 div; calls: cos 6, sin 6. */
 void panda_M(const double *q, double *M);
 /** Coriolis/centrifugal matrix C(q, qd) (Christoffel form, C qd = velocity terms); 3161 mul, 2878 add, 0 div; calls: cos 6, sin 6. */
 void panda_C(const double *q, const double *qd, double *C);
@@ -43,7 +43,7 @@ void panda_G(const double *q, double *G);
 void panda_F(const double *qd, double *F);
 /** inverse dynamics tau = M qdd + C qd + G + F; 400 mul, 362 add, 0 div; calls: cos 6, sin 6. */
 void panda_tau(const double *q, const double *qd, const double *qdd, double *tau);
-/** forward dynamics qdd = M^-1 (tau - C qd - G - F), by an unrolled LDL^T solve; 1175 mul, 1143 add, 7 div; calls: cos 6, sin 6. */
+/** forward dynamics qdd = M^-1 (tau - C qd - G - F), by an unrolled LDL^T solve; 744 mul, 635 add, 7 div; calls: cos 6, sin 6. */
 void panda_qdd(const double *q, const double *qd, const double *tau, double *qdd);
 
 #ifdef __cplusplus

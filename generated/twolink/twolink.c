@@ -3,8 +3,8 @@
  * twolink: closed-form dynamics, see twolink.h.
  *
  * Operation counts of the code below (symdyn.opcount), derivation and route:
- *   twolink_M    1 mul, 2 add, 0 div; calls: cos 1
- *       from lagrange, route closed_form:lagrange
+ *   twolink_M    0 mul, 3 add, 0 div; calls: cos 1
+ *       from newton_euler, route newton_euler_crba
  *   twolink_C    2 mul, 1 add, 0 div; calls: sin 1
  *       from lagrange, route closed_form:lagrange
  *   twolink_G    2 mul, 2 add, 0 div; calls: cos 2
@@ -13,8 +13,8 @@
  *       from model, route cse:model
  *   twolink_tau  10 mul, 11 add, 0 div; calls: cos 2, sin 2
  *       from newton_euler, route newton_euler_program
- *   twolink_qdd  17 mul, 15 add, 2 div; calls: cos 2, sin 2
- *       from lagrange M, newton_euler tau, route ldlt(M, tau at qdd=0)
+ *   twolink_qdd  16 mul, 16 add, 2 div; calls: cos 2, sin 2
+ *       from newton_euler M, newton_euler tau, route ldlt(M, tau at qdd=0)
  * A sine and cosine of the same angle are computed by one sincos call where the
  * C library has it.
  */
@@ -36,14 +36,16 @@
 #endif
 
 /* twolink_M: joint-space inertia matrix M(q), motor inertia included.
- * 1 mul, 2 add, 0 div; calls: cos 1; from lagrange, route closed_form:lagrange. */
+ * 0 mul, 3 add, 0 div; calls: cos 1; from newton_euler, route newton_euler_crba. */
 void twolink_M(const double *q, double *M)
 {
     const double c2 = cos(q[1]);
-    const double t0 = c2 + 1.0;
-    M[0] = 2.0*c2 + 3.0;
-    M[1] = t0;
-    M[2] = t0;
+    const double t4 = c2 + 2.0;
+    const double t5 = c2 + 1.0;
+    const double t6 = t4 + t5;
+    M[0] = t6;
+    M[1] = t5;
+    M[2] = t5;
     M[3] = 1.0;
 }
 
@@ -52,10 +54,10 @@ void twolink_M(const double *q, double *M)
 void twolink_C(const double *q, const double *qd, double *C)
 {
     const double s2 = sin(q[1]);
-    const double C_t0 = qd[1]*s2;
+    const double t0 = qd[1]*s2;
     const double t1 = qd[0]*s2;
-    C[0] = -C_t0;
-    C[1] = -C_t0 - t1;
+    C[0] = -t0;
+    C[1] = -t0 - t1;
     C[2] = t1;
     C[3] = 0.0;
 }
@@ -92,40 +94,41 @@ void twolink_tau(const double *q, const double *qd, const double *qdd, double *t
     const double tau_t1 = 9.8100000000000005*s1 - tau_t0;
     const double t2 = 9.8100000000000005*c1 + qdd[0];
     const double t3 = qd[0] + qd[1];
-    const double t4 = qdd[0] + qdd[1];
-    const double t5 = t3*t3;
-    const double t6 = c2*tau_t1 + s2*t2 - t5;
-    const double t7 = c2*t2 - s2*tau_t1 + t4;
-    const double t9 = c2*t7 + s2*t6 + t2;
+    const double tau_t4 = qdd[0] + qdd[1];
+    const double tau_t5 = t3*t3;
+    const double tau_t6 = c2*tau_t1 + s2*t2 - tau_t5;
+    const double t7 = c2*t2 - s2*tau_t1 + tau_t4;
+    const double t9 = c2*t7 + s2*tau_t6 + t2;
     const double t10 = t7 + t9;
     tau[0] = t10;
     tau[1] = t7;
 }
 
 /* twolink_qdd: forward dynamics qdd = M^-1 (tau - C qd - G - F), by an unrolled LDL^T solve.
- * 17 mul, 15 add, 2 div; calls: cos 2, sin 2; from lagrange M, newton_euler tau, route ldlt(M, tau at qdd=0). */
+ * 16 mul, 16 add, 2 div; calls: cos 2, sin 2; from newton_euler M, newton_euler tau, route ldlt(M, tau at qdd=0). */
 void twolink_qdd(const double *q, const double *qd, const double *tau, double *qdd)
 {
     double s2, c2;
     SYMDYN_SINCOS(q[1], &s2, &c2);
-    const double t0 = c2 + 1.0;
+    const double t4 = c2 + 2.0;
+    const double t5 = c2 + 1.0;
+    const double t6 = t4 + t5;
     double s1, c1;
     SYMDYN_SINCOS(q[0], &s1, &c1);
     const double tau_t0 = qd[0]*qd[0];
     const double tau_t1 = 9.8100000000000005*s1 - tau_t0;
     const double t3 = qd[0] + qd[1];
-    const double t5 = t3*t3;
+    const double tau_t5 = t3*t3;
     const double t2_h = 9.8100000000000005*c1;
-    const double t6_h = c2*tau_t1 + s2*t2_h - t5;
+    const double tau_t6_h = c2*tau_t1 + s2*t2_h - tau_t5;
     const double t7_h = c2*t2_h - s2*tau_t1;
-    const double t9_h = c2*t7_h + s2*t6_h + t2_h;
+    const double t9_h = c2*t7_h + s2*tau_t6_h + t2_h;
     const double t10_h = t7_h + t9_h;
-    const double fm0_0 = 2.0*c2 + 3.0;
     const double fr0 = tau[0] - t10_h;
     const double fr1 = tau[1] - t7_h;
-    const double fdi0 = 1.0/fm0_0;
-    const double fl1_0 = t0*fdi0;
-    const double fd1 = -t0*fl1_0 + 1.0;
+    const double fdi0 = 1.0/t6;
+    const double fl1_0 = t5*fdi0;
+    const double fd1 = -t5*fl1_0 + 1.0;
     const double fdi1 = 1.0/fd1;
     const double fy1 = fr1 - fl1_0*fr0;
     const double fx1 = fdi1*fy1;

@@ -14,8 +14,8 @@
  * 2 x 2, row-major: M[i*2 + j].
  *
  * Operation counts of the code below (symdyn.opcount), derivation and route:
- *   twolink_M    1 mul, 2 add, 0 div; calls: cos 1
- *       from lagrange, route closed_form:lagrange
+ *   twolink_M    0 mul, 3 add, 0 div; calls: cos 1
+ *       from newton_euler, route newton_euler_crba
  *   twolink_C    2 mul, 1 add, 0 div; calls: sin 1
  *       from lagrange, route closed_form:lagrange
  *   twolink_G    2 mul, 2 add, 0 div; calls: cos 2
@@ -24,8 +24,8 @@
  *       from model, route cse:model
  *   twolink_tau  10 mul, 11 add, 0 div; calls: cos 2, sin 2
  *       from newton_euler, route newton_euler_program
- *   twolink_qdd  17 mul, 15 add, 2 div; calls: cos 2, sin 2
- *       from lagrange M, newton_euler tau, route ldlt(M, tau at qdd=0)
+ *   twolink_qdd  16 mul, 16 add, 2 div; calls: cos 2, sin 2
+ *       from newton_euler M, newton_euler tau, route ldlt(M, tau at qdd=0)
  */
 #ifndef TWOLINK_H
 #define TWOLINK_H
@@ -37,7 +37,7 @@ extern "C" {
 /** Number of joints. */
 #define TWOLINK_N 2
 
-/** joint-space inertia matrix M(q), motor inertia included; 1 mul, 2 add, 0 div; calls: cos 1. */
+/** joint-space inertia matrix M(q), motor inertia included; 0 mul, 3 add, 0 div; calls: cos 1. */
 void twolink_M(const double *q, double *M);
 /** Coriolis/centrifugal matrix C(q, qd) (Christoffel form, C qd = velocity terms); 2 mul, 1 add, 0 div; calls: sin 1. */
 void twolink_C(const double *q, const double *qd, double *C);
@@ -47,7 +47,7 @@ void twolink_G(const double *q, double *G);
 void twolink_F(const double *qd, double *F);
 /** inverse dynamics tau = M qdd + C qd + G + F; 10 mul, 11 add, 0 div; calls: cos 2, sin 2. */
 void twolink_tau(const double *q, const double *qd, const double *qdd, double *tau);
-/** forward dynamics qdd = M^-1 (tau - C qd - G - F), by an unrolled LDL^T solve; 17 mul, 15 add, 2 div; calls: cos 2, sin 2. */
+/** forward dynamics qdd = M^-1 (tau - C qd - G - F), by an unrolled LDL^T solve; 16 mul, 16 add, 2 div; calls: cos 2, sin 2. */
 void twolink_qdd(const double *q, const double *qd, const double *tau, double *qdd);
 
 #ifdef __cplusplus

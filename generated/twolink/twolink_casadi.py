@@ -11,8 +11,8 @@
 # effectively along +y0 of the base).
 #
 # Operation counts of the code below (symdyn.opcount), derivation and route:
-#   M    1 mul, 2 add, 0 div; calls: cos 1
-#       from lagrange, route closed_form:lagrange
+#   M    0 mul, 3 add, 0 div; calls: cos 1
+#       from newton_euler, route newton_euler_crba
 #   C    2 mul, 1 add, 0 div; calls: sin 1
 #       from lagrange, route closed_form:lagrange
 #   G    2 mul, 2 add, 0 div; calls: cos 2
@@ -21,8 +21,8 @@
 #       from model, route cse:model
 #   tau  10 mul, 11 add, 0 div; calls: cos 2, sin 2
 #       from newton_euler, route newton_euler_program
-#   qdd  17 mul, 15 add, 2 div; calls: cos 2, sin 2
-#       from lagrange M, newton_euler tau, route ldlt(M, tau at qdd=0)
+#   qdd  16 mul, 16 add, 2 div; calls: cos 2, sin 2
+#       from newton_euler M, newton_euler tau, route ldlt(M, tau at qdd=0)
 """Closed-form dynamics as CasADi SX functions.
 
 ``functions()`` returns a dict of ``casadi.Function`` named ``M``, ``C``, ``G``, ``F``, ``tau``, ``qdd``;
@@ -40,23 +40,25 @@ PARAMS = ()
 NPARAMS = 0
 #: Operations of each function (symdyn.opcount).
 OPS = {
-    "M": {'mul': 1, 'add': 2, 'div': 0, 'calls': {'sin': 0, 'cos': 1}},
+    "M": {'mul': 0, 'add': 3, 'div': 0, 'calls': {'sin': 0, 'cos': 1}},
     "C": {'mul': 2, 'add': 1, 'div': 0, 'calls': {'sin': 1, 'cos': 0}},
     "G": {'mul': 2, 'add': 2, 'div': 0, 'calls': {'sin': 0, 'cos': 2}},
     "F": {'mul': 0, 'add': 0, 'div': 0, 'calls': {'sin': 0, 'cos': 0}},
     "tau": {'mul': 10, 'add': 11, 'div': 0, 'calls': {'sin': 2, 'cos': 2}},
-    "qdd": {'mul': 17, 'add': 15, 'div': 2, 'calls': {'sin': 2, 'cos': 2}},
+    "qdd": {'mul': 16, 'add': 16, 'div': 2, 'calls': {'sin': 2, 'cos': 2}},
 }
 
 
 def _M(q, params):
-    """The joint-space inertia matrix M(q), motor inertia included (1 mul, 2 add, 0 div; calls: cos 1)."""
+    """The joint-space inertia matrix M(q), motor inertia included (0 mul, 3 add, 0 div; calls: cos 1)."""
     c2 = ca.cos(q[1])
-    t0 = c2 + 1.0
+    t4 = c2 + 2.0
+    t5 = c2 + 1.0
+    t6 = t4 + t5
     out = ca.SX.zeros(2, 2)
-    out[0, 0] = 2.0*c2 + 3.0
-    out[0, 1] = t0
-    out[1, 0] = t0
+    out[0, 0] = t6
+    out[0, 1] = t5
+    out[1, 0] = t5
     out[1, 1] = 1.0
     return out
 
@@ -64,11 +66,11 @@ def _M(q, params):
 def _C(q, qd, params):
     """The Coriolis/centrifugal matrix C(q, qd) (Christoffel form, C qd = velocity terms) (2 mul, 1 add, 0 div; calls: sin 1)."""
     s2 = ca.sin(q[1])
-    C_t0 = qd[1]*s2
+    t0 = qd[1]*s2
     t1 = qd[0]*s2
     out = ca.SX.zeros(2, 2)
-    out[0, 0] = -C_t0
-    out[0, 1] = -C_t0 - t1
+    out[0, 0] = -t0
+    out[0, 1] = -t0 - t1
     out[1, 0] = t1
     out[1, 1] = 0.0
     return out
@@ -103,11 +105,11 @@ def _tau(q, qd, qdd, params):
     tau_t1 = 9.8100000000000005*s1 - tau_t0
     t2 = 9.8100000000000005*c1 + qdd[0]
     t3 = qd[0] + qd[1]
-    t4 = qdd[0] + qdd[1]
-    t5 = t3*t3
-    t6 = c2*tau_t1 + s2*t2 - t5
-    t7 = c2*t2 - s2*tau_t1 + t4
-    t9 = c2*t7 + s2*t6 + t2
+    tau_t4 = qdd[0] + qdd[1]
+    tau_t5 = t3*t3
+    tau_t6 = c2*tau_t1 + s2*t2 - tau_t5
+    t7 = c2*t2 - s2*tau_t1 + tau_t4
+    t9 = c2*t7 + s2*tau_t6 + t2
     t10 = t7 + t9
     out = ca.SX.zeros(2, 1)
     out[0, 0] = t10
@@ -116,27 +118,28 @@ def _tau(q, qd, qdd, params):
 
 
 def _qdd(q, qd, tau, params):
-    """The forward dynamics qdd = M^-1 (tau - C qd - G - F), by an unrolled LDL^T solve (17 mul, 15 add, 2 div; calls: cos 2, sin 2)."""
+    """The forward dynamics qdd = M^-1 (tau - C qd - G - F), by an unrolled LDL^T solve (16 mul, 16 add, 2 div; calls: cos 2, sin 2)."""
     c2 = ca.cos(q[1])
-    t0 = c2 + 1.0
+    t4 = c2 + 2.0
+    t5 = c2 + 1.0
+    t6 = t4 + t5
     s2 = ca.sin(q[1])
     c1 = ca.cos(q[0])
     s1 = ca.sin(q[0])
     tau_t0 = qd[0]*qd[0]
     tau_t1 = 9.8100000000000005*s1 - tau_t0
     t3 = qd[0] + qd[1]
-    t5 = t3*t3
+    tau_t5 = t3*t3
     t2_h = 9.8100000000000005*c1
-    t6_h = c2*tau_t1 + s2*t2_h - t5
+    tau_t6_h = c2*tau_t1 + s2*t2_h - tau_t5
     t7_h = c2*t2_h - s2*tau_t1
-    t9_h = c2*t7_h + s2*t6_h + t2_h
+    t9_h = c2*t7_h + s2*tau_t6_h + t2_h
     t10_h = t7_h + t9_h
-    fm0_0 = 2.0*c2 + 3.0
     fr0 = tau[0] - t10_h
     fr1 = tau[1] - t7_h
-    fdi0 = 1.0/fm0_0
-    fl1_0 = t0*fdi0
-    fd1 = -t0*fl1_0 + 1.0
+    fdi0 = 1.0/t6
+    fl1_0 = t5*fdi0
+    fd1 = -t5*fl1_0 + 1.0
     fdi1 = 1.0/fd1
     fy1 = fr1 - fl1_0*fr0
     fx1 = fdi1*fy1

@@ -9,8 +9,8 @@
  * 6 x 6, row-major: M[i*6 + j].
  *
  * Operation counts of the code below (symdyn.opcount), derivation and route:
- *   ur5e_M    143 mul, 110 add, 0 div; calls: cos 4, sin 4
- *       from lagrange, route closed_form:lagrange
+ *   ur5e_M    114 mul, 85 add, 0 div; calls: cos 4, sin 4
+ *       from newton_euler, route newton_euler_crba
  *   ur5e_C    498 mul, 407 add, 0 div; calls: cos 4, sin 4
  *       from lagrange, route closed_form:lagrange
  *   ur5e_G    21 mul, 13 add, 0 div; calls: cos 4, sin 4
@@ -19,8 +19,8 @@
  *       from model, route cse:model
  *   ur5e_tau  226 mul, 184 add, 0 div; calls: cos 4, sin 4
  *       from newton_euler, route newton_euler_program
- *   ur5e_qdd  443 mul, 346 add, 6 div; calls: cos 4, sin 4
- *       from lagrange M, newton_euler tau, route ldlt(M, tau at qdd=0)
+ *   ur5e_qdd  414 mul, 321 add, 6 div; calls: cos 4, sin 4
+ *       from newton_euler M, newton_euler tau, route ldlt(M, tau at qdd=0)
  */
 #ifndef UR5E_H
 #define UR5E_H
@@ -32,7 +32,7 @@ extern "C" {
 /** Number of joints. */
 #define UR5E_N 6
 
-/** joint-space inertia matrix M(q), motor inertia included; 143 mul, 110 add, 0 div; calls: cos 4, sin 4. */
+/** joint-space inertia matrix M(q), motor inertia included; 114 mul, 85 add, 0 div; calls: cos 4, sin 4. */
 void ur5e_M(const double *q, double *M);
 /** Coriolis/centrifugal matrix C(q, qd) (Christoffel form, C qd = velocity terms); 498 mul, 407 add, 0 div; calls: cos 4, sin 4. */
 void ur5e_C(const double *q, const double *qd, double *C);
@@ -42,7 +42,7 @@ void ur5e_G(const double *q, double *G);
 void ur5e_F(const double *qd, double *F);
 /** inverse dynamics tau = M qdd + C qd + G + F; 226 mul, 184 add, 0 div; calls: cos 4, sin 4. */
 void ur5e_tau(const double *q, const double *qd, const double *qdd, double *tau);
-/** forward dynamics qdd = M^-1 (tau - C qd - G - F), by an unrolled LDL^T solve; 443 mul, 346 add, 6 div; calls: cos 4, sin 4. */
+/** forward dynamics qdd = M^-1 (tau - C qd - G - F), by an unrolled LDL^T solve; 414 mul, 321 add, 6 div; calls: cos 4, sin 4. */
 void ur5e_qdd(const double *q, const double *qd, const double *tau, double *qdd);
 
 #ifdef __cplusplus

@@ -41,7 +41,7 @@ from ..model import friction_vector, joint_symbols, motor_inertia_matrix
 from ..program import Program, substitute
 from ..spec import LinkSpec, RobotSpec
 
-__all__ = ["inverse_dynamics_program", "ProgramBuilder", "axisymmetric_end"]
+__all__ = ["inverse_dynamics_program", "ProgramBuilder", "axisymmetric_end", "joint_placeholders"]
 
 
 class ProgramBuilder:
@@ -333,6 +333,19 @@ def _end_link(link: LinkSpec, convention: str) -> LinkSpec:
 
 
 # ------------------------------------------------------------------ recursion
+def joint_placeholders(robot: RobotSpec, links, q) -> tuple[dict, dict]:
+    """Per revolute joint (not the axisymmetric end) two placeholders for its cosine and
+    sine, and the values they stand for: ``({i: (c, s)}, {c: cos(θ + q), s: sin(θ + q)})``."""
+    placeholders, trig_values = {}, {}
+    for i, link in enumerate(links):
+        if link.is_revolute and link is robot.links[i]:
+            c, s = sp.Dummy(f"c{i + 1}"), sp.Dummy(f"s{i + 1}")
+            placeholders[i] = (c, s)
+            angle = link.theta + q[i]
+            trig_values[c], trig_values[s] = sp.cos(angle), sp.sin(angle)
+    return placeholders, trig_values
+
+
 def _geometry(robot: RobotSpec, links, q, placeholders):
     """Per link: rotation (frame i in i-1), offset (origin i-1 → i, in frame i), axis."""
     standard = robot.convention == "standard"
@@ -412,13 +425,7 @@ def inverse_dynamics_program(robot: RobotSpec, *, motor: bool = True, friction: 
     links = list(robot.links)
     if axisymmetric and links and axisymmetric_end(links[-1], robot.convention):
         links[-1] = _end_link(links[-1], robot.convention)
-    placeholders, trig_values = {}, {}
-    for i, link in enumerate(links):
-        if link.is_revolute and link is robot.links[i]:
-            c, s = sp.Dummy(f"c{i + 1}"), sp.Dummy(f"s{i + 1}")
-            placeholders[i] = (c, s)
-            angle = link.theta + q[i]
-            trig_values[c], trig_values[s] = sp.cos(angle), sp.sin(angle)
+    placeholders, trig_values = joint_placeholders(robot, links, q)
     geometry = _geometry(robot, links, q, placeholders)
 
     zero = [sp.Integer(0)] * 3
