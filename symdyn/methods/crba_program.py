@@ -32,10 +32,10 @@ from __future__ import annotations
 import sympy as sp
 
 from ..model import joint_symbols, motor_inertia_matrix
-from ..program import Program, substitute
+from ..program import Program
 from ..spec import RobotSpec
-from .newton_euler_program import (ProgramBuilder, _cross, _end_link, _geometry, _mat_vec,
-                                   axisymmetric_end, joint_placeholders)
+from .newton_euler_program import (ProgramBuilder, _cross, _mat_vec, finish_program,
+                                   robot_frames)
 
 __all__ = ["mass_matrix_program"]
 
@@ -92,17 +92,11 @@ def mass_matrix_program(robot: RobotSpec, *, motor: bool = True, axisymmetric: b
     Program
         Inputs ``q`` (and ``params``), sines and cosines named ``s2 = sin(q2)``.
     """
-    from ..simplify import trig_atoms_to_symbols
-
     n = robot.n
     q = joint_symbols(n)[0]
     build = ProgramBuilder(params=robot.params)
     standard = robot.convention == "standard"
-    links = list(robot.links)
-    if axisymmetric and links and axisymmetric_end(links[-1], robot.convention):
-        links[-1] = _end_link(links[-1], robot.convention)
-    placeholders, trig_values = joint_placeholders(robot, links, q)
-    geometry = _geometry(robot, links, q, placeholders)
+    links, geometry, trig_values = robot_frames(robot, q, axisymmetric)
 
     composite = [None] * n
     for i in reversed(range(n)):
@@ -165,7 +159,4 @@ def mass_matrix_program(robot: RobotSpec, *, motor: bool = True, axisymmetric: b
     inputs = {"q": tuple(q)}
     if robot.params:
         inputs["params"] = tuple(robot.params)
-    memo: dict = {}
-    assignments = [(t, substitute(e, trig_values, memo)) for t, e in build.assignments]
-    outputs = {output: substitute(matrix, trig_values, memo)}
-    return trig_atoms_to_symbols(Program(inputs, tuple(assignments), outputs).prune())
+    return finish_program(build, inputs, {output: matrix}, trig_values)

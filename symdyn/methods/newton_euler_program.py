@@ -41,7 +41,8 @@ from ..model import friction_vector, joint_symbols, motor_inertia_matrix
 from ..program import Program, substitute
 from ..spec import LinkSpec, RobotSpec
 
-__all__ = ["inverse_dynamics_program", "ProgramBuilder", "axisymmetric_end", "joint_placeholders"]
+__all__ = ["inverse_dynamics_program", "ProgramBuilder", "axisymmetric_end", "joint_placeholders",
+           "robot_frames", "finish_program"]
 
 
 class ProgramBuilder:
@@ -346,6 +347,26 @@ def joint_placeholders(robot: RobotSpec, links, q) -> tuple[dict, dict]:
     return placeholders, trig_values
 
 
+def robot_frames(robot: RobotSpec, q, axisymmetric: bool = True):
+    """The links (an axisymmetric end in its joint frame), their geometry (see
+    :func:`_geometry`) and the values of the sine and cosine placeholders it uses."""
+    links = list(robot.links)
+    if axisymmetric and links and axisymmetric_end(links[-1], robot.convention):
+        links[-1] = _end_link(links[-1], robot.convention)
+    placeholders, trig_values = joint_placeholders(robot, links, q)
+    return links, _geometry(robot, links, q, placeholders), trig_values
+
+
+def finish_program(build: ProgramBuilder, inputs, outputs, trig_values) -> Program:
+    """The Program of *build*'s assignments and *outputs*, the placeholders replaced by
+    the sines and cosines (named once each, ``s2 = sin(q2)``), pruned."""
+    from ..simplify import trig_atoms_to_symbols
+    memo: dict = {}
+    assignments = [(t, substitute(e, trig_values, memo)) for t, e in build.assignments]
+    outputs = {k: substitute(m, trig_values, memo) for k, m in outputs.items()}
+    return trig_atoms_to_symbols(Program(inputs, tuple(assignments), outputs).prune())
+
+
 def _geometry(robot: RobotSpec, links, q, placeholders):
     """Per link: rotation (frame i in i-1), offset (origin i-1 → i, in frame i), axis."""
     standard = robot.convention == "standard"
@@ -410,8 +431,6 @@ def inverse_dynamics_program(robot: RobotSpec, *, motor: bool = True, friction: 
     >>> program.outputs["tau"].shape
     (2, 1)
     """
-    from ..simplify import trig_atoms_to_symbols
-
     n = robot.n
     q, qd_symbols, qdd_symbols = joint_symbols(n)
     qd = list(qd_symbols) if velocity else [sp.Integer(0)] * n
@@ -422,11 +441,7 @@ def inverse_dynamics_program(robot: RobotSpec, *, motor: bool = True, friction: 
     build = ProgramBuilder(params=robot.params)
     standard = robot.convention == "standard"
 
-    links = list(robot.links)
-    if axisymmetric and links and axisymmetric_end(links[-1], robot.convention):
-        links[-1] = _end_link(links[-1], robot.convention)
-    placeholders, trig_values = joint_placeholders(robot, links, q)
-    geometry = _geometry(robot, links, q, placeholders)
+    links, geometry, trig_values = robot_frames(robot, q, axisymmetric)
 
     zero = [sp.Integer(0)] * 3
     omega, omega_dot = zero, zero
@@ -506,10 +521,4 @@ def inverse_dynamics_program(robot: RobotSpec, *, motor: bool = True, friction: 
     inputs = {"q": tuple(q), "qd": tuple(qd_symbols), "qdd": tuple(qdd_symbols)}
     if robot.params:
         inputs["params"] = tuple(robot.params)
-    # the placeholders become the sines and cosines, named once each
-    memo: dict = {}
-    assignments = [(t, substitute(e, trig_values, memo)) for t, e in build.assignments]
-    outputs = {k: substitute(m, trig_values, memo) for k, m in outputs.items()}
-    program = Program(inputs, tuple(assignments), outputs).prune()
-    program = trig_atoms_to_symbols(program)
-    return program
+    return finish_program(build, inputs, outputs, trig_values)
