@@ -69,7 +69,8 @@ def cache_dir() -> Path:
 #: The modules the generated code depends on (the derivations, the Program and
 #: its optimisation, the printers); a change to any of them gives a new cache key.
 CODEGEN_SOURCES = ("model.py", "kinematics.py", "methods", "program.py", "simplify.py",
-                   "optimize.py", "trigring.py", "routes.py", "forward_dynamics.py", "opcount.py", "codegen",
+                   "optimize.py", "closed_form.py", "trigring.py", "routes.py",
+                   "forward_dynamics.py", "opcount.py", "codegen",
                    "emission.py", "trigcost.py", "actuators.py")
 
 

@@ -262,7 +262,7 @@ def show(state: _State, robot: str, term: str, entry, method: str, latex: bool, 
     from .display import render_term, robot_info
     from .methods import derive
     from .opcount import count_ops
-    from .optimize import normal_forms
+    from .closed_form import normal_forms
     with _user_errors(state):
         spec = load_robot(robot, strict=strict, base=base, tip=tip)
         if dh:

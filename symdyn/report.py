@@ -16,7 +16,7 @@ report``) is the same data for the same emission, extended:
   ``simplified`` (``symdyn report`` only)
       each entry on its own, expanded, reduced by the trigonometric identities
       (``c² + s² = 1`` and the angle sums of parallel axes) and in Horner form
-      (:func:`symdyn.optimize.closed_form_program` without CSE);
+      (:func:`symdyn.closed_form.closed_form_program` without CSE);
   ``cse``
       common-subexpression elimination of that method's raw matrix (the route
       ``cse:<method>``);
@@ -240,11 +240,12 @@ def _simplified_counts(dyn: Dynamics, robot: RobotSpec, solve: OpCount,
     polynomial normal form is unique (``c² + s² = 1`` applied one way), so this
     is the expansion of the method's own tau, and costs a fraction of a second
     where expanding tau again took longer than M, C and G together. *cache* is
-    passed to :meth:`symdyn.optimize.Expansion.closed_form`: a method whose
+    passed to :meth:`symdyn.closed_form.Expansion.closed_form`: a method whose
     expanded matrices equal another's is given the Horner forms already built.
     The third value says why the counts were not computed (None when they were).
     """
-    from .optimize import expand_outputs, fold_piecewise_constants
+    from .closed_form import expand_outputs
+    from .optimize import fold_piecewise_constants
     from .trigring import TooLarge
 
     start = time.perf_counter()

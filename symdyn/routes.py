@@ -18,7 +18,7 @@ computed several ways; this module builds the candidates, counts them with
     ``M`` column by column from unit-acceleration passes of the same recursion
     (for comparison, on request);
 ``closed_form:<method>``
-    the method's matrix in closed form (:func:`~symdyn.optimize.closed_form_program`;
+    the method's matrix in closed form (:func:`~symdyn.closed_form.closed_form_program`;
     the route of ``M``, ``C`` and ``G``; built once, as it does not depend on the
     method);
 ``cse:<method>``
@@ -49,9 +49,10 @@ import sympy as sp
 
 from .model import Dynamics, joint_symbols
 from .opcount import OpCount, count_ops
+from .closed_form import christoffel_expansion, expand_outputs
 from .optimize import (ANGLE_SUMS, CSE_BACKENDS, _cost, _finish_trig, _inline_atoms,
-                       _inputs_of, christoffel_expansion, expand_outputs,
-                       fold_piecewise_constants, merge_programs, polish_program, program_cse)
+                       _inputs_of, fold_piecewise_constants, merge_programs, polish_program,
+                       program_cse)
 from .program import Program, ProgramError
 from .simplify import cse_program, iter_cse_trials
 from .spec import RobotSpec, load_robot
@@ -222,7 +223,7 @@ def route_candidates(robot: RobotSpec | str, dynamics=None, *,
         it anyway, for measuring the rule). Every closed form is given up past its
         budget of terms (:func:`closed_form_budget`), a rule on cost, not on time.
         C's closed form is built from M's expansion by differentiating it
-        (:func:`~symdyn.optimize.christoffel_expansion`), not by expanding the
+        (:func:`~symdyn.closed_form.christoffel_expansion`), not by expanding the
         derived C again; it is not built when M's expansion is over 1/n of C's
         budget, as C holds about n times M's terms.
     progress : callable, optional
@@ -293,7 +294,7 @@ def _closed_form_route(output, dyn, inputs, robot, q, qd, budget, angle_sums,
                        expansions: dict) -> Program:
     """The closed form of *output* (M, C or G) of *dyn*, within *budget* terms.
 
-    C is built from M's expansion (:func:`~symdyn.optimize.christoffel_expansion`):
+    C is built from M's expansion (:func:`~symdyn.closed_form.christoffel_expansion`):
     the one M's closed form made, or else one made here, given up past
     ``budget / n`` terms (C holds the derivatives of M's entries by every joint
     angle: about n times M's terms, 4.7 × on the Puma 560, 8.3 × on the Panda).

@@ -1,7 +1,7 @@
 """Polynomials in the sines and cosines of the joint angles, with their identities.
 
 :class:`TrigRing` is the polynomial ring of the closed forms
-(:func:`symdyn.optimize.closed_form_program`): sines, cosines, joint rates and
+(:func:`symdyn.closed_form.closed_form_program`): sines, cosines, joint rates and
 parameters as generators, ``c² + s² = 1`` and the angle-sum identities of
 parallel consecutive axes (:func:`parallel_pairs`) as rewriting rules, and a
 greedy multivariate Horner form to print the result. Everything here is

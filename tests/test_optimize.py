@@ -23,7 +23,8 @@ from symdyn.methods.newton_euler_program import axisymmetric_end, inverse_dynami
 from symdyn.model import METHODS
 from symdyn.opcount import count_ops
 from symdyn.trigcost import weighted_cost
-from symdyn.optimize import (closed_form_program, fold_piecewise_constants, merge_programs,
+from symdyn.closed_form import closed_form_program
+from symdyn.optimize import (fold_piecewise_constants, merge_programs,
                              polish_program)
 from symdyn.routes import (OUTPUTS, cheapest_route, emission_program, route_candidates,
                            route_programs, solve_cost, tau_program)
@@ -98,7 +99,7 @@ def test_expansions_of_every_method_are_one_polynomial(puma):
     """The expanded M, C, G of the three methods are equal polynomials (the normal form
     modulo c² + s² = 1 is unique), so tau − F assembled as M·qdd + C·qd + G in the ring
     is the expansion of each method's own tau, and a closed form built once serves all."""
-    from symdyn.optimize import expand_outputs
+    from symdyn.closed_form import expand_outputs
     from symdyn.report import _inputs
     robot, models, _ = puma
     cache: dict = {}
@@ -398,7 +399,7 @@ def test_c_closed_form_needs_m_expansion_not_m_closed_form(polar_models, monkeyp
 def test_christoffel_symbols_of_m_are_every_methods_c(name):
     """C from M's expansion (ring derivatives, prismatic joints too) is the expansion of
     each method's own C, as polynomials."""
-    from symdyn.optimize import christoffel_expansion, expand_outputs
+    from symdyn.closed_form import christoffel_expansion, expand_outputs
     from symdyn.report import _inputs
     robot = _load(name)
     for method in METHODS:

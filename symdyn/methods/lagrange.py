@@ -17,7 +17,7 @@ sympy once, keeping the sharing (:mod:`symdyn.bridge`). A generic arm — full
 inertia tensors, offsets and twists that are not multiples of π/2 — costs the
 same as a textbook one; expanding into a normal form (which is what makes a
 generic arm explode) is left to the places where it pays: the emitted closed
-forms (:mod:`symdyn.optimize`) and the symbolic proof (:mod:`symdyn.equivalence`).
+forms (:mod:`symdyn.closed_form`) and the symbolic proof (:mod:`symdyn.equivalence`).
 
 Constant offsets and twists stay exact (``cos(3/10)`` is an atom of the DAG):
 keeping them costs nothing here, and it keeps the 30-digit check exact.
