@@ -263,6 +263,7 @@ def show(state: _State, robot: str, term: str, entry, method: str, latex: bool, 
     from .methods import derive
     from .opcount import count_ops
     from .closed_form import normal_forms
+    from .optimize import _inputs_of
     with _user_errors(state):
         spec = load_robot(robot, strict=strict, base=base, tip=tip)
         if dh:
@@ -280,9 +281,9 @@ def show(state: _State, robot: str, term: str, entry, method: str, latex: bool, 
         wanted = [(i, j) for i in range(matrix.rows) for j in range(matrix.cols)
                   if (index is None or (i, j) == index)
                   and count_ops(matrix[i, j]).total < SHOW_LIMIT]
-        inputs = {"q": dyn.q, "qd": dyn.qd, "qdd": dyn.qdd, "params": dyn.params}
         tidy = sp.Matrix(matrix)
-        for key, form in zip(wanted, normal_forms([matrix[k] for k in wanted], inputs, spec)):
+        forms = normal_forms([matrix[k] for k in wanted], _inputs_of(spec), spec)
+        for key, form in zip(wanted, forms):
             tidy[key] = sp.collect(form, rates)
         click.echo(render_term(tidy, term, entry=index, latex=latex,
                                what=f"{term} of {spec.name} by {method}"))

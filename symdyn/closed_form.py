@@ -160,7 +160,7 @@ class Expansion:
                    tuple(frozenset(p.items()) for p in polys))
             if key in cache:
                 return cache[key]
-        best = None
+        best, best_cost = None, None
         variants = [(s, p) for s in ([True, False] if sum_angles else [False])
                     for p in ("c", "s")]
         for sums, pythagoras in variants:
@@ -191,8 +191,9 @@ class Expansion:
                         candidate.outputs)
                 for option in _finish_options(self.angle_sums):
                     finished = _finish_trig(candidate, sum_angles, option)
-                    if best is None or _cost(finished) < _cost(best):
-                        best = finished
+                    cost = _cost(finished)
+                    if best is None or cost < best_cost:
+                        best, best_cost = finished, cost
         if cache is not None:
             cache[key] = best
         return best

@@ -305,9 +305,9 @@ def _closed_form_route(output, dyn, inputs, robot, q, qd, budget, angle_sums,
             try:
                 expansions["M"] = expand_outputs(inputs, {"M": _matrix_of(dyn, "M")}, robot,
                                                  angle_sums=angle_sums, max_terms=cap)
-            except TooLarge as exc:
-                raise TooLarge(f"not built: M's {exc} ({robot.n} × that would be over "
-                               f"C's budget of {budget})") from None
+            except TooLarge:
+                raise TooLarge(f"not built: M expands to more than {cap} terms, 1/{robot.n} "
+                               f"of C's budget of {budget}") from None
         try:
             expansion = christoffel_expansion(expansions["M"], q, qd, max_terms=budget)
         except TooLarge:

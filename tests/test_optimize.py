@@ -377,7 +377,7 @@ def test_c_closed_form_skipped_when_m_expands_over_its_share(polar_models, monke
     closed = {out: next(r for r in routes if r.name.startswith("closed_form"))
               for out, routes in pruned.items()}
     assert closed["M"].program is None and "exceeds" in closed["M"].note
-    assert closed["C"].program is None and closed["C"].note.startswith("not built: M's")
+    assert closed["C"].program is None and closed["C"].note.startswith("not built: M expands to more than")
     assert _choices(pruned) == _choices(full)
 
 
