@@ -54,6 +54,7 @@ from symdyn.identification.regrouping import (
     joint_frames,
     motor_rules,
     omega_along_axes,
+    payload_rules,
     regrouping_rules,
 )
 from symdyn.identification.standard_parameters import INERTIA_ENTRIES, LINK_PARAMETERS
@@ -302,7 +303,8 @@ def base_parameters(reg, *, samples: int = DEFAULT_SAMPLES, seed: int = 0,
     alive = list(range(p))
     grouped: set[int] = set()
     regrouped = []
-    rules = regrouping_rules(reg.robot, p) + motor_rules(reg, omega_along_axes(reg, q, qd))
+    rules = (payload_rules(reg.robot, T) + regrouping_rules(reg.robot, p)
+             + motor_rules(reg, omega_along_axes(reg, q, qd)))
     for vector, pivot, text in rules:
         if pivot is None or pivot not in K:
             continue

@@ -24,6 +24,12 @@ back through the chain (rotated, moment shifted) and projected on the joint
 axes. No parameter is ever multiplied by another, so Y has no parameters in it
 (free geometric parameters of the spec stay).
 
+A payload (the spec's ``payload``, fixed to the tool frame) adds ten columns for its
+own parameters ``mP, mxP, …, XZP``, about the tool frame's origin in tool axes. It
+moves with link n, so its columns are link n's taken through the exact change of
+frame of :func:`~symdyn.identification.regrouping.transform_parameters` (tool frame
+in link frame n): ``Y_P = Y_n·A``. The base parameters therefore regroup it into link n.
+
 Examples
 --------
 >>> import symdyn
@@ -51,8 +57,10 @@ from symdyn.identification.standard_parameters import (
     INERTIA_ENTRIES,
     LINK_PARAMETERS,
     link_parameters,
+    rigid_bodies,
     standard_parameters,
 )
+from symdyn.identification.regrouping import payload_map
 from symdyn.methods.newton_euler import link_geometry, link_motions
 from symdyn.methods.spatial import add, cross, dot, mat_vec, symengine_vector
 from symdyn.program.conversion import to_sympy
@@ -74,8 +82,8 @@ class Regressor:
     Y : sympy.Matrix
         n × p regressor; entries in q, qd, qdd (and free geometric parameters).
     names : tuple of str
-        Parameter names, ``m1, mx1, …, XZ1, m2, …`` then ``Ia<j>``, ``Fv<j>``,
-        ``Fcp<j>``, ``Fcm<j>`` for joints with motors / friction.
+        Parameter names, ``m1, mx1, …, XZ1, m2, …``, the payload's ``mP, …, XZP``
+        then ``Ia<j>``, ``Fv<j>``, ``Fcp<j>``, ``Fcm<j>`` for joints with motors / friction.
     symbols : tuple of sympy.Symbol
         One plain symbol per parameter, named as :attr:`names`.
     parameters : tuple of sympy.Expr
@@ -120,7 +128,7 @@ class Regressor:
         parameters of the spec must have been substituted first.
         """
         import numpy as np
-        n, rigid = self.n, 10 * self.n
+        n, rigid = self.n, 10 * rigid_bodies(self.robot)
         args = [se.sympify(s) for s in (*self.q, *self.qd, *self.qdd)]
         entries = list(self._rigid) or [se.sympify(e) for e in self.Y[:, :rigid]]
         if self.robot.params:
@@ -203,6 +211,14 @@ def _regressor_entries(robot: RobotSpec, q, qd, qdd) -> list[list]:
                 moment = mat_vec(rotation, add(moment, cross(offset, force)))
                 force = mat_vec(rotation, force)
             columns.append(column)
+    if robot.payload is not None:
+        # the payload rides on link n: Y_P = Y_n · A (the change of frame, exact)
+        carried = payload_map(robot)
+        last = columns[-10:]
+        for k in range(10):
+            columns.append([se.Add(*[se.sympify(carried[l, k]) * last[l][r]
+                                     for l in range(10) if carried[l, k] != 0])
+                            for r in range(n)])
     return columns
 
 

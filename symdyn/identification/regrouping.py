@@ -13,10 +13,10 @@ import numpy as np
 import sympy as sp
 
 from symdyn.identification.standard_parameters import INERTIA_ENTRIES, LINK_PARAMETERS
-from symdyn.robot.kinematics import link_transform, rot_x
+from symdyn.robot.kinematics import link_transform, rot_x, tool_transform
 from symdyn.robot.mass_properties import point_inertia, rotated
 
-__all__ = ['transform_parameters', 'joint_frames', 'frame_change', 'regrouping_rules', 'motor_rules', 'omega_along_axes', 'PIVOTS', 'RULE_TEXT']
+__all__ = ['transform_parameters', 'payload_map', 'payload_rules', 'joint_frames', 'frame_change', 'regrouping_rules', 'motor_rules', 'omega_along_axes', 'PIVOTS', 'RULE_TEXT']
 
 
 def transform_parameters(values, rotation: sp.Matrix, position: sp.Matrix) -> list:
@@ -45,6 +45,44 @@ def transform_parameters(values, rotation: sp.Matrix, position: sp.Matrix) -> li
     out += [new_inertia[INERTIA_ENTRIES[name]] for name in LINK_PARAMETERS[4:]]
     return [sp.nsimplify(sp.expand(x)) if isinstance(x, sp.Float) else sp.expand(x)
             for x in out]
+
+
+def payload_map(robot) -> sp.Matrix:
+    """The 10 × 10 matrix A taking the payload's parameters (tool frame) to link frame n.
+
+    Column k is :func:`transform_parameters` of the k-th unit parameter with the tool
+    frame's pose in link frame n, so ``pi_n + A·pi_P`` is link n with the payload on.
+    """
+    tool = tool_transform(robot)
+    rotation, position = tool[:3, :3], tool[:3, 3]
+    columns = []
+    for k in range(10):
+        unit = [sp.Integer(0)] * 10
+        unit[k] = sp.Integer(1)
+        columns.append(transform_parameters(unit, rotation, position))
+    return sp.Matrix(10, 10, lambda r, c: columns[c][r])
+
+
+def payload_rules(robot, T: sp.Matrix) -> list:
+    """Exact null vectors of ``Y_F`` that move the payload's parameters into link n's.
+
+    ``Y_P = Y_n·A`` (:func:`payload_map`), so ``e_Pk − A[:, k]`` (on link n's block) is a
+    null vector of Y, ``T`` times it one of ``Y_F``; each pivots on a payload parameter.
+    Applied before the rules of link n, so what they regroup carries the payload.
+    """
+    if robot.payload is None:
+        return []
+    carried = T[10 * (robot.n - 1):10 * robot.n, 10 * (robot.n - 1):10 * robot.n] \
+        * payload_map(robot)
+    p = T.rows
+    rules = []
+    for k in range(10):
+        vector = [sp.Integer(0)] * p
+        vector[10 * robot.n + k] = sp.Integer(1)
+        for row in range(10):
+            vector[10 * (robot.n - 1) + row] = -sp.expand(carried[row, k])
+        rules.append((vector, 10 * robot.n + k, f"the payload is fixed to link {robot.n}"))
+    return rules
 
 
 def _unit_body(kind: str) -> list:

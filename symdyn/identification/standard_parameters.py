@@ -1,8 +1,9 @@
-"""The standard inertial parameters: ten per link about its frame origin, then the actuators'.
+"""The standard inertial parameters: ten per link about its frame origin, the payload's, then the actuators'.
 
 ``pi_i = [m, mx, my, mz, XX, YY, ZZ, XY, YZ, XZ]`` with ``(mx, my, mz) = m·c``
 and ``I_o = I_c + m(|c|²·1 − c·cᵀ)`` the inertia about origin i, in link frame i
-(:mod:`symdyn.identification.regressor` has the whole story).
+(:mod:`symdyn.identification.regressor` has the whole story). A payload adds its own
+ten, ``mP, mxP, …, XZP``, about the tool frame's origin in tool axes.
 """
 
 from __future__ import annotations
@@ -12,7 +13,11 @@ import sympy as sp
 from symdyn.robot.mass_properties import point_inertia
 from symdyn.robot.spec import LinkSpec, RobotSpec
 
-__all__ = ["LINK_PARAMETERS", "INERTIA_ENTRIES", "link_parameters", "standard_parameters"]
+__all__ = ["LINK_PARAMETERS", "INERTIA_ENTRIES", "PAYLOAD_SUFFIX", "link_parameters",
+           "standard_parameters", "rigid_bodies"]
+
+#: The suffix of the payload's ten parameter names (``mP``, ``mxP``, …).
+PAYLOAD_SUFFIX = "P"
 
 #: The ten standard parameters of a link, in column order.
 LINK_PARAMETERS = ("m", "mx", "my", "mz", "XX", "YY", "ZZ", "XY", "YZ", "XZ")
@@ -21,8 +26,15 @@ INERTIA_ENTRIES = {"XX": (0, 0), "YY": (1, 1), "ZZ": (2, 2), "XY": (0, 1), "YZ":
                     "XZ": (0, 2)}
 
 
+def rigid_bodies(robot: RobotSpec) -> int:
+    """How many blocks of ten rigid-body parameters the regressor has (links + payload)."""
+    return robot.n + (robot.payload is not None)
+
+
 def link_parameters(link: LinkSpec) -> tuple[sp.Expr, ...]:
     """The ten standard parameters of *link* (exact), in :data:`LINK_PARAMETERS` order.
+
+    Anything with ``mass``, ``com`` and ``inertia_matrix`` will do (the payload too).
 
     Examples
     --------
@@ -46,6 +58,9 @@ def standard_parameters(robot: RobotSpec) -> tuple[tuple[str, ...], tuple[sp.Exp
     for index, link in enumerate(robot.links, start=1):
         names += [f"{base}{index}" for base in LINK_PARAMETERS]
         values += link_parameters(link)
+    if robot.payload is not None:
+        names += [f"{base}{PAYLOAD_SUFFIX}" for base in LINK_PARAMETERS]
+        values += link_parameters(robot.payload)
     for index, link in enumerate(robot.links, start=1):
         if link.motor is not None:
             names.append(f"Ia{index}")

@@ -42,6 +42,7 @@ from symdyn.dynamics.result import joint_symbols
 from symdyn.methods.newton_euler_program import ProgramBuilder, finish_program, robot_frames
 from symdyn.methods.spatial import add, cross, dot, mat_vec, scale, transpose_vec
 from symdyn.program.form import Program
+from symdyn.robot.bodies import about_origin, link_bodies
 from symdyn.robot.spec import RobotSpec
 
 __all__ = ["coriolis_program"]
@@ -53,17 +54,6 @@ def _motion_subspace(link, offset, axis, standard: bool) -> tuple[list, list]:
         return [0, 0, 0], list(axis)
     # standard DH: the axis runs through the previous origin, -offset in this frame
     return list(axis), (cross(axis, offset) if standard else [0, 0, 0])
-
-
-def _body(link):
-    """Mass, first moment and inertia about the link's origin, in its frame."""
-    mass = sp.sympify(link.mass)
-    com = [sp.sympify(c) for c in link.com]
-    inertia = link.inertia_matrix
-    square = dot(com, com)
-    about_origin = [[inertia[r, c] + mass * ((square if r == c else 0) - com[r] * com[c])
-                     for c in range(3)] for r in range(3)]
-    return mass, [mass * c for c in com], about_origin
 
 
 def _inertia_times(mass, first, matrix, motion) -> list[list]:
@@ -151,6 +141,7 @@ def coriolis_program(robot: RobotSpec, *, axisymmetric: bool = True,
     build = ProgramBuilder(params=robot.params)
     standard = robot.convention == "standard"
     links, geometry, trig_values = robot_frames(robot, q, axisymmetric)
+    bodies = link_bodies(robot, links)
 
     # forward: velocities, motion subspaces and their rates, in each link's frame
     omega, velocity = [sp.Integer(0)] * 3, [sp.Integer(0)] * 3
@@ -171,7 +162,7 @@ def coriolis_program(robot: RobotSpec, *, axisymmetric: bool = True,
     # backward: composite inertia, inertia rate and momentum of links i..n, in frame i
     composite = [None] * n
     for i in reversed(range(n)):
-        mass, first, block = _body(links[i])
+        mass, first, block = about_origin(bodies[i])
         omega, velocity = twists[i]
         momentum = _inertia_times(mass, first, block, (omega, velocity))
         rate_first = add(cross(omega, first), scale(mass, velocity))

@@ -35,22 +35,12 @@ from symdyn.dynamics.result import joint_symbols, motor_inertia_matrix
 from symdyn.methods.newton_euler_program import ProgramBuilder, finish_program, robot_frames
 from symdyn.methods.spatial import cross, dot, mat_vec
 from symdyn.program.form import Program
+from symdyn.robot.bodies import about_origin, link_bodies
 from symdyn.robot.spec import RobotSpec
 
 __all__ = ["mass_matrix_program"]
 
 
-
-
-def _own_body(link):
-    """Mass, first moment and inertia about the link's origin, in its frame."""
-    mass = sp.sympify(link.mass)
-    com = [sp.sympify(c) for c in link.com]
-    inertia = link.inertia_matrix
-    square = dot(com, com)
-    about_origin = [[inertia[r, c] + mass * ((square if r == c else 0) - com[r] * com[c])
-                     for c in range(3)] for r in range(3)]
-    return mass, [mass * c for c in com], about_origin
 
 
 def _moved_into_parent(build, rotation, offset, body):
@@ -95,10 +85,11 @@ def mass_matrix_program(robot: RobotSpec, *, motor: bool = True, axisymmetric: b
     build = ProgramBuilder(params=robot.params)
     standard = robot.convention == "standard"
     links, geometry, trig_values = robot_frames(robot, q, axisymmetric)
+    bodies = link_bodies(robot, links)
 
     composite = [None] * n
     for i in reversed(range(n)):
-        mass, first, inertia = _own_body(links[i])
+        mass, first, inertia = about_origin(bodies[i])
         if i < n - 1:
             rotation, offset, _ = geometry[i + 1]
             m_c, h_c, j_c, p = _moved_into_parent(build, rotation, offset, composite[i + 1])

@@ -56,6 +56,7 @@ from sympy.physics.mechanics import (
 from symdyn.dynamics.result import Dynamics, friction_vector, joint_symbols, motor_inertia_matrix
 from symdyn.errors import SymdynError
 from symdyn.program.conversion import to_symengine, to_sympy
+from symdyn.robot.bodies import link_bodies
 from symdyn.robot.spec import RobotSpec
 
 __all__ = ["derive", "build_system", "KaneSystem"]
@@ -74,8 +75,9 @@ class KaneSystem:
     origins, centres : tuple of Point
         Link frame origins and centres of mass, 1..n.
     bodies : tuple of RigidBody
+        The links 1..n, then the payload if the spec has one.
     loads : tuple of (Point, Vector)
-        Weights at the centres of mass.
+        Weights at the centres of mass, in the order of *bodies*.
     q, u : tuple of sympy.Function
         Generalized coordinates q_i(t) and speeds u_i(t).
     definitions : tuple of (sympy.Dummy, sympy.Expr)
@@ -190,6 +192,7 @@ def build_system(robot: RobotSpec, *, compact: bool = False) -> KaneSystem:
     jw, jv = sp.zeros(3, n), sp.zeros(3, n)
     omega, omega_bias, accel_bias = zero, zero, zero
     g_parent = sp.Matrix(robot.gravity)
+    carried = link_bodies(robot)
     for i, link in enumerate(robot.links):
         revolute = link.is_revolute
         theta = link.theta + q[i] if revolute else sp.sympify(link.theta)
@@ -240,22 +243,27 @@ def build_system(robot: RobotSpec, *, compact: bool = False) -> KaneSystem:
         point.set_vel(base, _vector(frame, jv * speeds))
         point.set_acc(base, _vector(frame, jv * rates + accel_bias))
 
-        r = sp.Matrix(link.com)
-        com = point.locatenew(f"C{i + 1}", _vector(frame, r))
-        jc = name(jv - _skew(r) * jw)
-        com_bias = name(accel_bias + omega_bias.cross(r) + omega.cross(omega.cross(r)))
-        com.set_vel(base, _vector(frame, jc * speeds))
-        com.set_acc(base, _vector(frame, jc * rates + com_bias))
-        ixx, iyy, izz, ixy, iyz, ixz = link.inertia
-        # sympy's inertia() takes (frame, ixx, iyy, izz, ixy, iyz, izx)
-        central = inertia(frame, ixx, iyy, izz, ixy, iyz, ixz)
-        body = RigidBody(f"B{i + 1}", com, frame, link.mass, (central, com))
+        placed_bodies = []
+        for k, part in enumerate(carried[i]):
+            label = f"{i + 1}" if k == 0 else "P"           # "P": the payload
+            r = sp.Matrix(part.com)
+            com = point.locatenew(f"C{label}", _vector(frame, r))
+            jc = name(jv - _skew(r) * jw)
+            com_bias = name(accel_bias + omega_bias.cross(r) + omega.cross(omega.cross(r)))
+            com.set_vel(base, _vector(frame, jc * speeds))
+            com.set_acc(base, _vector(frame, jc * rates + com_bias))
+            ixx, iyy, izz, ixy, iyz, ixz = part.inertia
+            # sympy's inertia() takes (frame, ixx, iyy, izz, ixy, iyz, izx)
+            central = inertia(frame, ixx, iyy, izz, ixy, iyz, ixz)
+            placed_bodies.append((com, RigidBody(f"B{label}", com, frame, part.mass,
+                                                 (central, com)), part.mass))
         g_parent = name(rot * g_parent)
         frames.append(frame)
         origins.append(point)
-        centres.append(com)
-        bodies.append(body)
-        loads.append((com, link.mass * _vector(frame, g_parent)))
+        centres.append(placed_bodies[0][0])
+        for com, body, mass in placed_bodies:
+            bodies.append(body)
+            loads.append((com, mass * _vector(frame, g_parent)))
         parent, parent_origin = frame, point
     return KaneSystem(base, tuple(frames), tuple(origins), tuple(centres), tuple(bodies),
                       tuple(loads), tuple(q), tuple(u), tuple(name.definitions))
@@ -333,6 +341,9 @@ def _renamed(robot: RobotSpec, mapping: dict) -> RobotSpec:
                                          for xyz, rpy in link.origin))
 
     return replace(robot, gravity=tuple(map(sub, robot.gravity)),
+                   tool=tuple((tuple(map(sub, xyz)), tuple(map(sub, rpy)))
+                              for xyz, rpy in robot.tool),
+                   payload=robot.payload and robot.payload.mapped(sub),
                    links=tuple(map(sub_link, robot.links)),
                    params=tuple(mapping.get(p, p) for p in robot.params))
 

@@ -33,7 +33,8 @@ import sympy as sp
 from symdyn.dynamics.result import Dynamics, friction_vector, joint_symbols, motor_inertia_matrix
 from symdyn.methods.spatial import dot
 from symdyn.program.conversion import to_symengine, to_sympy
-from symdyn.robot.kinematics import com_jacobians, forward_kinematics
+from symdyn.robot.bodies import link_bodies
+from symdyn.robot.kinematics import com_jacobians, forward_kinematics, point_jacobians
 from symdyn.robot.spec import RobotSpec
 
 __all__ = ["derive", "lagrangian_terms"]
@@ -69,13 +70,20 @@ def lagrangian_terms(robot: RobotSpec, q, qd) -> tuple[list, list, list]:
     motor = motor_inertia_matrix(robot)
     mass_matrix = [[zero] * n for _ in range(n)]
     potential = zero
-    for i, link in enumerate(robot.links):
-        mass = to_symengine([link.mass], memo)[0]
-        jv = _matrix(linear[i], memo)
-        jw = _matrix(angular[i], memo)
+    for i, body in ((i, body) for i, bodies in enumerate(link_bodies(robot))
+                    for body in bodies):
+        if body is robot.links[i]:
+            where, jv, jw = kin.com_positions[i], linear[i], angular[i]
+        else:                                   # the payload, fixed in link frame n
+            frame = kin.transforms[i]
+            where = frame[:3, :3] * sp.Matrix(body.com) + frame[:3, 3]
+            jv, jw = point_jacobians(robot, kin, i, where)
+        mass = to_symengine([body.mass], memo)[0]
+        jv = _matrix(jv, memo)
+        jw = _matrix(jw, memo)
         rot = _matrix(kin.transforms[i][:3, :3], memo)
-        inertia = _matrix(link.inertia_matrix, memo)
-        position = to_symengine(list(kin.com_positions[i]), memo)
+        inertia = _matrix(body.inertia_matrix, memo)
+        position = to_symengine(list(where), memo)
         # angular Jacobian in link frame i, then I_i times it
         local = [[dot([rot[k][r] for k in range(3)], [jw[k][c] for k in range(3)])
                   for c in range(n)] for r in range(3)]

@@ -40,6 +40,7 @@ from symdyn.methods.spatial import (
     transpose_vec,
 )
 from symdyn.program.conversion import to_sympy
+from symdyn.robot.bodies import link_bodies
 from symdyn.robot.kinematics import link_transform
 from symdyn.robot.spec import RobotSpec
 
@@ -117,15 +118,17 @@ def _recursion(robot: RobotSpec, q, qd, qdd, gravity: bool) -> list:
     standard = robot.convention == "standard"
     geometry = link_geometry(robot, q)
     zero = [se.Integer(0)] * 3
-    forces, moments = [], []
-    for link, (omega, omega_dot, accel) in zip(robot.links,
-                                               link_motions(robot, geometry, qd, qdd, gravity)):
-        com = symengine_vector(link.com)
-        com_accel = add(accel, cross(omega_dot, com), cross(omega, cross(omega, com)))
-        inertia = symengine_matrix(link.inertia_matrix)
-        forces.append(scale(se.sympify(link.mass), com_accel))
-        moments.append(add(mat_vec(inertia, omega_dot),
-                            cross(omega, mat_vec(inertia, omega))))
+    parts = []      # per link: (com, force, moment about the com) of each of its bodies
+    for bodies, (omega, omega_dot, accel) in zip(
+            link_bodies(robot), link_motions(robot, geometry, qd, qdd, gravity)):
+        own = []
+        for body in bodies:
+            com = symengine_vector(body.com)
+            com_accel = add(accel, cross(omega_dot, com), cross(omega, cross(omega, com)))
+            inertia = symengine_matrix(body.inertia_matrix)
+            own.append((com, scale(se.sympify(body.mass), com_accel),
+                        add(mat_vec(inertia, omega_dot), cross(omega, mat_vec(inertia, omega)))))
+        parts.append(own)
 
     n = robot.n
     tau = [se.Integer(0)] * n
@@ -138,9 +141,9 @@ def _recursion(robot: RobotSpec, q, qd, qdd, gravity: bool) -> list:
             moment = add(mat_vec(rotation_next, moment),
                           cross(mat_vec(rotation_next, offset_next), force_next))
             force = force_next
-        com = symengine_vector(link.com)
-        moment = add(moment, cross(com, forces[i]), moments[i])
-        force = add(force, forces[i])
+        for com, body_force, body_moment in parts[i]:
+            moment = add(moment, cross(com, body_force), body_moment)
+        force = add(force, *(body_force for _, body_force, _ in parts[i]))
         _, offset, axis = geometry[i]
         if link.is_revolute:
             # Moment about the joint axis: through origin i-1 (standard) or origin i.

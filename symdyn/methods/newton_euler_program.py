@@ -40,6 +40,7 @@ from symdyn.dynamics.result import friction_vector, joint_symbols, motor_inertia
 from symdyn.methods.spatial import cross, mat_vec, transpose_vec
 from symdyn.program.form import Program
 from symdyn.program.walk import substitute
+from symdyn.robot.bodies import link_bodies
 from symdyn.robot.kinematics import link_transform, rot_x
 from symdyn.robot.spec import LinkSpec, RobotSpec
 
@@ -347,7 +348,9 @@ def robot_frames(robot: RobotSpec, q, axisymmetric: bool = True):
     """The links (an axisymmetric end in its joint frame), their geometry (see
     :func:`_geometry`) and the values of the sine and cosine placeholders it uses."""
     links = list(robot.links)
-    if axisymmetric and links and axisymmetric_end(links[-1], robot.convention):
+    # a payload rides on link n: its frame must turn with it
+    if (axisymmetric and links and robot.payload is None
+            and axisymmetric_end(links[-1], robot.convention)):
         links[-1] = _end_link(links[-1], robot.convention)
     placeholders, trig_values = joint_placeholders(robot, links, q)
     return links, _geometry(robot, links, q, placeholders), trig_values
@@ -443,7 +446,8 @@ def inverse_dynamics_program(robot: RobotSpec, *, motor: bool = True, friction: 
     omega, omega_dot = zero, zero
     accel = [-sp.sympify(g) for g in robot.gravity] if gravity else zero
     previous_u = None
-    forces, moments, coms = [], [], []
+    bodies = link_bodies(robot, links)
+    forces, moments = [], []
     for i, link in enumerate(links):
         rotation, offset, axis = geometry[i]
         omega_in = build.vector(transpose_vec(rotation, omega))
@@ -470,16 +474,24 @@ def inverse_dynamics_program(robot: RobotSpec, *, motor: bool = True, friction: 
         if not link.is_revolute:
             coriolis = cross(omega_new, [2 * a * qd[i] for a in axis])
             accel = build.vector([accel[k] + coriolis[k] + axis[k] * qdd[i] for k in range(3)])
-        mass = sp.sympify(link.mass)
-        first_moment = [mass * sp.sympify(c) for c in link.com]
-        force = build.vector([mass * accel[k] + e
-                              for k, e in enumerate(_u_times(u, first_moment))])
-        inertia = link.inertia_matrix
-        moment = build.vector([e + f for e, f in zip(mat_vec(inertia, omega_dot_new),
-                                                     _gyroscopic(inertia, products))])
-        forces.append(force)
-        moments.append(moment)
-        coms.append([sp.sympify(c) for c in link.com])
+        force_sum, moment_sum = None, None     # Σ f_b and Σ (c_b × f_b + n_b), frame i
+        for body in bodies[i]:
+            mass = sp.sympify(body.mass)
+            first_moment = [mass * sp.sympify(c) for c in body.com]
+            force = build.vector([mass * accel[k] + e
+                                  for k, e in enumerate(_u_times(u, first_moment))])
+            inertia = body.inertia_matrix
+            moment = build.vector([e + f for e, f in zip(mat_vec(inertia, omega_dot_new),
+                                                         _gyroscopic(inertia, products))])
+            own = [a + b for a, b in zip(cross([sp.sympify(c) for c in body.com], force),
+                                         moment)]
+            if force_sum is None:
+                force_sum, moment_sum = force, own
+            else:
+                force_sum = build.vector([a + b for a, b in zip(force_sum, force)])
+                moment_sum = [a + b for a, b in zip(moment_sum, own)]
+        forces.append(force_sum)
+        moments.append(moment_sum)
         omega, omega_dot, previous_u = omega_new, omega_dot_new, u
 
     tau = [sp.Integer(0)] * n
@@ -488,13 +500,13 @@ def inverse_dynamics_program(robot: RobotSpec, *, motor: bool = True, friction: 
         link = links[i]
         if f_next is None:
             f_i = forces[i]
-            n_i = build.vector([a + b for a, b in zip(cross(coms[i], forces[i]), moments[i])])
+            n_i = build.vector(moments[i])
         else:
             rotation_next = geometry[i + 1][0]
             f_i = build.vector([a + b for a, b in zip(mat_vec(rotation_next, f_next),
                                                        forces[i])])
-            n_i = build.vector([a + b + c for a, b, c in zip(
-                mat_vec(rotation_next, n_next), cross(coms[i], forces[i]), moments[i])])
+            n_i = build.vector([a + b for a, b in zip(mat_vec(rotation_next, n_next),
+                                                       moments[i])])
         _, offset, axis = geometry[i]
         if i > 0:
             # Moment about origin i-1 (standard: the joint of link i) in frame i.

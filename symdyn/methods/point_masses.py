@@ -12,6 +12,7 @@ import sympy as sp
 
 from symdyn.dynamics.result import Dynamics, friction_vector, joint_symbols, motor_inertia_matrix
 from symdyn.program.conversion import to_sympy
+from symdyn.robot.bodies import link_bodies
 from symdyn.robot.kinematics import forward_kinematics
 from symdyn.robot.point_masses import equivalent
 
@@ -30,7 +31,8 @@ def derive(robot, systems=None):
     ----------
     robot : RobotSpec
     systems : list, optional
-        Point masses per link (default :func:`symdyn.robot.point_masses.equivalent` of each link).
+        Point masses per link (default: :func:`symdyn.robot.point_masses.equivalent` of
+        each body of each link, the payload's included; see :mod:`symdyn.robot.bodies`).
 
     Returns
     -------
@@ -39,7 +41,9 @@ def derive(robot, systems=None):
     """
     n = robot.n
     q, qd, qdd = joint_symbols(n)
-    systems = systems if systems is not None else [equivalent(link) for link in robot.links]
+    if systems is None:
+        systems = [[point for body in bodies for point in equivalent(body)]
+                   for bodies in link_bodies(robot)]
     kin = forward_kinematics(robot, q)
     qs = [se.sympify(x) for x in q]
     mass_matrix = [[se.Integer(0)] * n for _ in range(n)]

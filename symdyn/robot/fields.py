@@ -19,7 +19,11 @@ JOINTS = ("revolute", "prismatic")
 
 
 TOP_FIELDS = ("name", "description", "convention", "gravity", "links", "parameters", "strict",
-              "warning_note", "physical", "tool")
+              "warning_note", "physical", "tool", "payload")
+
+
+#: Fields of ``payload``: a rigid body fixed to the tool frame (com and inertia in tool axes).
+PAYLOAD_FIELDS = ("mass", "com", "inertia")
 
 
 #: ``physical: check`` (default): a non-physical inertia is an error; ``warn``: loaded with

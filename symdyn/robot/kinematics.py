@@ -31,7 +31,7 @@ from symdyn.robot.placement import axis_rotation, homogeneous, product, rpy_matr
 from symdyn.robot.spec import LinkSpec, RobotSpec
 
 __all__ = ["rot_x", "rot_z", "link_transform", "joint_variables", "forward_kinematics",
-           "Kinematics", "com_jacobians", "fixed_placement", "tool_transform"]
+           "Kinematics", "com_jacobians", "point_jacobians", "fixed_placement", "tool_transform"]
 
 
 def rot_x(angle: sp.Expr) -> sp.Matrix:
@@ -211,18 +211,24 @@ def com_jacobians(robot: RobotSpec, q: sp.Matrix, kin: Kinematics | None = None,
     prismatic one; its angular Jacobian column is ``z_j`` or zero.
     """
     kin = kin or forward_kinematics(robot, q)
+    pairs = [point_jacobians(robot, kin, i, kin.com_positions[i]) for i in range(robot.n)]
+    return tuple(p[0] for p in pairs), tuple(p[1] for p in pairs)
+
+
+def point_jacobians(robot: RobotSpec, kin: Kinematics, i: int, position: sp.Matrix,
+                    ) -> tuple[sp.Matrix, sp.Matrix]:
+    """Linear and angular Jacobians (3×n) of a point fixed in link frame i (0-based).
+
+    *position* is the point in the base frame (see :func:`com_jacobians`).
+    """
     n = robot.n
-    linear, angular = [], []
-    for i in range(n):
-        jv = sp.zeros(3, n)
-        jw = sp.zeros(3, n)
-        for j in range(i + 1):
-            axis = kin.axes[j]
-            if robot.links[j].is_revolute:
-                jv[:, j] = axis.cross(kin.com_positions[i] - kin.axis_points[j])
-                jw[:, j] = axis
-            else:
-                jv[:, j] = axis
-        linear.append(jv)
-        angular.append(jw)
-    return tuple(linear), tuple(angular)
+    jv = sp.zeros(3, n)
+    jw = sp.zeros(3, n)
+    for j in range(i + 1):
+        axis = kin.axes[j]
+        if robot.links[j].is_revolute:
+            jv[:, j] = axis.cross(position - kin.axis_points[j])
+            jw[:, j] = axis
+        else:
+            jv[:, j] = axis
+    return jv, jw

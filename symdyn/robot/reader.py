@@ -14,6 +14,7 @@ from symdyn.robot.fields import (
     INERTIAL_FIELDS,
     MAX_LINKS,
     MAX_SPEC_CHARS,
+    PAYLOAD_FIELDS,
     PHYSICAL_MODES,
     ROBOT_NAME,
     ROBOT_NAME_LENGTH,
@@ -22,10 +23,11 @@ from symdyn.robot.fields import (
 )
 from symdyn.robot.link_reader import parse_link, placement_sequence
 from symdyn.robot.parameters import parse_parameters
-from symdyn.robot.spec import RobotSpec
+from symdyn.robot.spec import PayloadSpec, RobotSpec
 from symdyn.robot.validation import (
     SpecContext,
     check_link,
+    check_payload,
     resolve_inertia,
 )
 from symdyn.robot.values import describe
@@ -71,6 +73,28 @@ def parse_tool(ctx: SpecContext, raw: Any, strict: bool) -> tuple:
     return placement_sequence(ctx, raw, None, "tool", strict)
 
 
+def parse_payload(ctx: SpecContext, raw: Any, strict: bool) -> PayloadSpec:
+    """The ``payload`` field: ``{mass, com, inertia}`` of a body fixed to the tool frame.
+
+    Examples
+    --------
+    >>> ctx = SpecContext("arm.yaml")
+    >>> parse_payload(ctx, {"mass": "0.5", "com": [0, 0, "0.05"],
+    ...                     "inertia": [1e-3, 1e-3, 1e-3, 0, 0, 0]}, False).mass
+    1/2
+    >>> parse_payload(ctx, {"mass": -1, "com": [0, 0, 0], "inertia": [0, 0, 0, 0, 0, 0]}, False)
+    Traceback (most recent call last):
+    ...
+    symdyn.errors.SpecError: arm.yaml: field payload.mass: the payload mass (kg) must be >= 0, got -1
+    """
+    block = ctx.mapping(raw, PAYLOAD_FIELDS, PAYLOAD_FIELDS, None, "payload")
+    payload = PayloadSpec(ctx.value(block["mass"], None, "payload.mass"),
+                          ctx.vector(block["com"], XYZ, None, "payload.com"),
+                          ctx.vector(block["inertia"], INERTIA_NAMES, None, "payload.inertia"))
+    check_payload(ctx, payload, strict)
+    return payload
+
+
 def _parse_spec(data: Any, source: str, strict: bool) -> RobotSpec:
     ctx = SpecContext(source)
     data = ctx.mapping(data, TOP_FIELDS, ("name", "convention", "links"), None, None,
@@ -111,6 +135,7 @@ def _parse_spec(data: Any, source: str, strict: bool) -> RobotSpec:
         check_link(ctx, link, k, strict)
         links.append(link)
     tool = parse_tool(ctx, data["tool"], strict) if "tool" in data else ()
+    payload = parse_payload(ctx, data["payload"], strict) if "payload" in data else None
     nonphysical = resolve_inertia(ctx, physical, strict)
     unused = [name for name in ctx.declared if name not in ctx.symbols]
     if unused:
@@ -124,7 +149,7 @@ def _parse_spec(data: Any, source: str, strict: bool) -> RobotSpec:
                      gravity=tuple(gravity), links=tuple(links),
                      params=tuple(ctx.symbols.values()), source=source, strict=strict,
                      warnings=tuple(ctx.warnings), physical=physical,
-                     nonphysical=nonphysical, tool=tool)
+                     nonphysical=nonphysical, tool=tool, payload=payload)
 
 
 def load_spec_text(text: str, source: str = "<string>", strict: bool = False) -> RobotSpec:

@@ -25,13 +25,19 @@ Rules beyond the field list of docs/design.md:
 - Free parameters (``RobotSpec.params``) are ordered by first appearance in
   the canonical field order: ``gravity``, then link by link ``a``, ``alpha``,
   ``d``, ``theta``, ``mass``, ``com``, ``inertia``, ``motor``, ``friction``,
-  ``limits``, ``actuator``, then ``tool``, left to right within a value. The order
+  ``limits``, ``actuator``, then ``tool``, then ``payload``, left to right within a value. The order
   does not depend on the order of keys in the file.
 - ``tool`` places the tool frame in link frame n: ``{xyz: [x, y, z], rpy: [r, p, y]}``
   (URDF semantics, ``Rz(y) Ry(p) Rx(r)`` after the translation; either key may be
   left out), or a list of such mappings applied left to right (what ``symdyn import``
   writes when several fixed URDF joints lie between the last moving joint and the
   tip). Without it the tool frame is link frame n.
+- ``payload: {mass, com, inertia}`` is a rigid body fixed to the tool frame: ``com``
+  in tool-frame coordinates, ``inertia`` ``[Ixx, Iyy, Izz, Ixy, Iyz, Ixz]`` about the
+  centre of mass in tool-frame axes. Its entries may be declared parameters, so one
+  generated library serves any payload at run time. The methods treat it as a body
+  of its own on link n (:mod:`symdyn.robot.bodies`), never merged into link n, so a
+  symbolic payload mass never appears in a denominator.
 - With ``parameters: symbolic`` the ten inertial parameters of link i are the
   symbols ``m<i>, cx<i>, cy<i>, cz<i>, Ixx<i>, Iyy<i>, Izz<i>, Ixy<i>, Iyz<i>,
   Ixz<i>``; those names are then reserved, and ``mass``, ``com`` and
@@ -58,10 +64,10 @@ import sympy as sp
 from symdyn.errors import SpecError, SpecWarning
 from symdyn.robot.fields import ACTUATOR_FIELDS
 from symdyn.robot.mass_properties import inertia_matrix
-from symdyn.robot.validation import SpecContext, check_link, resolve_inertia
+from symdyn.robot.validation import SpecContext, check_link, check_payload, resolve_inertia
 from symdyn.robot.values import describe, exact_value
 
-__all__ = ['RobotSpec', 'LinkSpec', 'MotorSpec', 'FrictionSpec', 'ActuatorSpec']
+__all__ = ['RobotSpec', 'LinkSpec', 'MotorSpec', 'FrictionSpec', 'ActuatorSpec', 'PayloadSpec']
 
 
 @dataclass(frozen=True)
@@ -96,6 +102,29 @@ class ActuatorSpec:
     Kb: sp.Expr
     Jm: sp.Expr
     gear: sp.Expr
+
+
+@dataclass(frozen=True)
+class PayloadSpec:
+    """A rigid body fixed to the tool frame (the spec's ``payload``).
+
+    ``com`` is in tool-frame coordinates and ``inertia`` (``[Ixx, Iyy, Izz, Ixy, Iyz,
+    Ixz]``) about the centre of mass in tool-frame axes.
+    """
+
+    mass: sp.Expr
+    com: tuple[sp.Expr, sp.Expr, sp.Expr]
+    inertia: tuple[sp.Expr, ...]
+
+    @property
+    def inertia_matrix(self) -> sp.Matrix:
+        """The 3×3 inertia tensor about the centre of mass, in tool-frame axes."""
+        return inertia_matrix(self.inertia)
+
+    def mapped(self, sub) -> "PayloadSpec":
+        """The payload with *sub* applied to every value."""
+        return PayloadSpec(sub(self.mass), tuple(map(sub, self.com)),
+                           tuple(map(sub, self.inertia)))
 
 
 @dataclass(frozen=True)
@@ -175,6 +204,8 @@ class RobotSpec:
     tool : tuple of (xyz, rpy)
         The tool frame in link frame n, as the fixed transforms of the spec's
         ``tool`` field applied left to right (``()``: the tool frame is link frame n).
+    payload : PayloadSpec or None
+        A rigid body fixed to the tool frame (see :mod:`symdyn.robot.bodies`).
     """
 
     name: str
@@ -191,6 +222,8 @@ class RobotSpec:
     #: The tool frame in the last link frame: fixed transforms ``(xyz, rpy)`` (URDF's
     #: roll-pitch-yaw about fixed axes), applied left to right; ``()`` is the identity.
     tool: tuple = ()
+    #: A rigid body fixed to the tool frame, or None.
+    payload: PayloadSpec | None = None
 
     @property
     def n(self) -> int:
@@ -297,9 +330,12 @@ class RobotSpec:
             if message not in self.warnings:
                 warnings.warn(message, SpecWarning, stacklevel=2)
         tool = tuple((tuple(map(sub, xyz)), tuple(map(sub, rpy))) for xyz, rpy in self.tool)
+        payload = self.payload.mapped(sub) if self.payload else None
+        if payload is not None:
+            check_payload(ctx, payload, self.strict)
         return replace(self, gravity=tuple(sub(g) for g in self.gravity), links=links,
-                       tool=tool, params=tuple(params), warnings=tuple(ctx.warnings),
-                       nonphysical=nonphysical)
+                       tool=tool, payload=payload, params=tuple(params),
+                       warnings=tuple(ctx.warnings), nonphysical=nonphysical)
 
     def revalidated(self) -> "RobotSpec":
         """The value rules run again on a changed spec (its warnings issued again).
@@ -311,6 +347,8 @@ class RobotSpec:
         ctx = SpecContext(self.source)
         for index, link in enumerate(self.links, start=1):
             check_link(ctx, link, index, self.strict)
+        if self.payload is not None:
+            check_payload(ctx, self.payload, self.strict)
         nonphysical = resolve_inertia(ctx, self.physical, self.strict)
         for message in ctx.warnings:
             warnings.warn(message, SpecWarning, stacklevel=3)

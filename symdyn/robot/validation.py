@@ -132,8 +132,11 @@ def check_nonnegative(ctx: SpecContext, expr: sp.Expr, link: int, field: str, wh
         raise ctx.error(f"{what} must be >= 0, got {short_text(expr)}", link, field)
 
 
-def check_inertia(ctx: SpecContext, inertia: tuple, link: int, strict: bool):
+def check_inertia(ctx: SpecContext, inertia: tuple, link: int | None, strict: bool,
+                  field: str = "inertia", axes: str = "frame i axes"):
     """Positive semi-definite (error) and the triangle inequality (warning), exactly.
+
+    Messages name *field* of *link*; *axes* says in which axes the tensor is given.
 
     Every principal minor that is a constant must be >= 0; minors that depend
     on parameters are skipped. The triangle inequality holds iff the second
@@ -154,14 +157,14 @@ def check_inertia(ctx: SpecContext, inertia: tuple, link: int, strict: bool):
                        "positive semi-definite")
             if strict:
                 raise ctx.error(message + "; strict mode asks for exactly positive "
-                                "semi-definite data", link, "inertia")
-            ctx.warn(message, link, "inertia")
+                                "semi-definite data", link, field)
+            ctx.warn(message, link, field)
             return
         ctx.inertia_failures.append((link, (
             f"the inertia [Ixx, Iyy, Izz, Ixy, Iyz, Ixz] = [{', '.join(short_text(x) for x in inertia)}]"
             f" is not positive semi-definite{detail}; every principal minor of "
             "[[Ixx, Ixy, Ixz], [Ixy, Iyy, Iyz], [Ixz, Iyz, Izz]] must be >= 0 "
-            "(give the inertia about the centre of mass, in frame i axes)")))
+            f"(give the inertia about the centre of mass, in {axes})")))
         return
     second = sp.eye(3) * (ixx + iyy + izz) / 2 - matrix
     failed = [(index, minor) for index, minor in _principal_minors(second)
@@ -188,8 +191,8 @@ def check_inertia(ctx: SpecContext, inertia: tuple, link: int, strict: bool):
                "realisable rigid body")
     if strict:
         raise ctx.error(message + "; strict mode turns this warning into an error "
-                        "(without strict it is accepted with a SpecWarning)", link, "inertia")
-    ctx.warn(message, link, "inertia")
+                        "(without strict it is accepted with a SpecWarning)", link, field)
+    ctx.warn(message, link, field)
 
 
 def check_right_angles(ctx: SpecContext, link, index: int, strict: bool):
@@ -232,6 +235,21 @@ def check_link(ctx: SpecContext, link, index: int, strict: bool):
         if sign_of(high - low) in (0, -1):
             raise ctx.error("limits must be [lower, upper] with lower < upper, got "
                             f"[{short_text(low)}, {short_text(high)}]", index, "limits")
+
+
+def check_payload(ctx: SpecContext, payload, strict: bool) -> None:
+    """The value rules of the ``payload`` body: mass >= 0, inertia positive semi-definite.
+
+    A payload's inertia that is not positive semi-definite is always an error
+    (``physical: warn`` is for published link data, not for a payload one chooses).
+    """
+    check_nonnegative(ctx, payload.mass, None, "payload.mass", "the payload mass (kg)")
+    before = len(ctx.inertia_failures)
+    check_inertia(ctx, payload.inertia, None, strict, field="payload.inertia",
+                  axes="tool-frame axes")
+    if len(ctx.inertia_failures) > before:
+        _, message = ctx.inertia_failures.pop()
+        raise ctx.error(message, None, "payload.inertia")
 
 
 def check_actuator(ctx: SpecContext, actuator, index: int) -> None:

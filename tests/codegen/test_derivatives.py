@@ -191,8 +191,9 @@ class GeneratedDerivatives:
     """``tau_derivatives`` and ``qdd_derivatives`` of one robot, generated into *folder* for
     every target, called alike: ``tau(target, q, qd, qdd)``, ``qdd(target, q, qd, tau)``."""
 
-    def __init__(self, robot, folder: Path):
+    def __init__(self, robot, folder: Path, params=None):
         self.n, self.name, self.folder = robot.n, robot.name, folder
+        self.params = None if params is None else np.asarray(params, dtype=float)
         functions = derivative_functions(robot)
         assert set(functions) == {"tau_derivatives", "qdd_derivatives"}
         write_functions(robot, functions, folder, targets=TARGETS)
@@ -212,37 +213,43 @@ class GeneratedDerivatives:
         arrays = [np.ascontiguousarray(x, dtype=float) for x in inputs]
         call = getattr(self.lib, f"{self.name}_{function}")
         call.restype = None
-        call(*[pointer(x) for x in arrays], *[pointer(x) for x in outs])
+        extra = [] if self.params is None else [pointer(self.params)]
+        call(*[pointer(x) for x in arrays], *[pointer(x) for x in outs], *extra)
         return tuple(x.reshape(self.n, self.n) for x in outs)
 
     def call(self, target: str, function: str, *inputs):
         outputs = 2 if function == "tau_derivatives" else 3
         if target == "c":
             return self._c(function, inputs, outputs)
+        keywords = {} if self.params is None else {"params": self.params}
         if target == "numpy":
-            return getattr(self.numpy, function)(*inputs)
+            return getattr(self.numpy, function)(*inputs, **keywords)
         if target == "casadi":
-            return tuple(np.array(x) for x in self.casadi[function](*inputs))
+            extra = [] if self.params is None else [self.params]
+            return tuple(np.array(x) for x in self.casadi[function](*inputs, *extra))
         if self._jax is None:                 # jax is an optional extra: this target only
             jax = oracle("jax")
             self._jax = (jax, _load(self.folder / f"{self.name}_jax.py"))
         jax, module = self._jax
         with jax.enable_x64(True):            # float64 here only; the module leaves it alone
-            return tuple(np.asarray(x) for x in getattr(module, function)(*inputs))
+            return tuple(np.asarray(x) for x in getattr(module, function)(*inputs, **keywords))
 
 
 @pytest.fixture(scope="module")
 def random_arm(tmp_path_factory):
-    """``random_arm(n, convention)`` → (robot, joints, generated code), made once each
-    (the four targets' tests of one arm share it)."""
+    """``random_arm(n, convention)`` → (robot with the payload's values put in, joints,
+    generated code called with those values), made once each (the four targets' tests of
+    one arm share it)."""
     made: dict = {}
 
     def get(n: int, convention: str):
         if (n, convention) not in made:
             rng = np.random.default_rng(2000 * n + len(convention))
-            robot, joints = random_dh_arm(rng, n, convention, friction=True)
+            robot, joints = random_dh_arm(rng, n, convention, friction=True, payload=True)
+            values = physical_parameter_values(robot.params, rng)
+            fixed = robot.substitute(dict(zip(robot.params, values)))
             folder = tmp_path_factory.mktemp(f"arm{n}{convention}")
-            made[(n, convention)] = robot, joints, GeneratedDerivatives(robot, folder)
+            made[(n, convention)] = fixed, joints, GeneratedDerivatives(robot, folder, values)
         return made[(n, convention)]
     return get
 
@@ -251,8 +258,8 @@ def random_arm(tmp_path_factory):
 @pytest.mark.parametrize("n, convention", [
     pytest.param(n, c, marks=pytest.mark.slow) if n >= 4 else (n, c) for n, c in ARMS])
 def test_random_dh_arm_derivatives_agree_with_pinocchio(pin, random_arm, n, convention, target):
-    """Random arms with motors (Pinocchio's armature), viscous and Coulomb friction and a
-    tool frame (which moves no mass: the dynamics do not see it)."""
+    """Random arms with motors (Pinocchio's armature), viscous and Coulomb friction, a tool
+    frame and a payload at it given as parameters (one more Pinocchio body at the tool)."""
     from oracle.pin_model import pin_model
     robot, joints, generated = random_arm(n, convention)
     model, data = pin_model(robot)

@@ -16,7 +16,8 @@ motion J about/along the local z axis:
 
 So joint i is placed at ``S_{i−1} · P_i`` in joint i−1's frame (``S_0 = I``: the base),
 and link i's spatial inertia (mass, COM and COM inertia given in DH frame i) is
-appended to joint i through ``S_i``. ``model.armature = G²·Jm``; rnea and crba add it
+appended to joint i through ``S_i``. The spec's payload is one more body appended to joint
+n at the tool frame, ``S_n · tool`` (com and inertia given in tool axes). ``model.armature = G²·Jm``; rnea and crba add it
 (rnea adds ``armature ⊙ qdd``, crba puts it on M's diagonal). Friction is not modelled
 by Pinocchio's algorithms: add symdyn's ``F`` yourself if the spec has friction.
 ``model.gravity.linear`` is the spec's gravity unchanged: Pinocchio's gravity is the
@@ -119,6 +120,14 @@ def pin_model(spec: RobotSpec) -> tuple[pin.Model, pin.Data]:
         armature.append(_f(link.motor.gear) ** 2 * _f(link.motor.inertia)
                         if link.motor is not None else 0.0)
         parent, after_previous = joint, after
+    if spec.payload is not None:
+        # the payload: one more body on the last joint, at the tool frame (S_n · tool)
+        payload = spec.payload
+        ixx, iyy, izz, ixy, iyz, ixz = (_f(x) for x in payload.inertia)
+        body = pin.Inertia(_f(payload.mass), np.array([_f(c) for c in payload.com]),
+                           np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]]))
+        tool = after_previous * _placement(spec.tool)
+        model.appendBodyToJoint(parent, tool.act(body), pin.SE3.Identity())
     model.armature = np.array(armature)
     model.gravity = pin.Motion(np.array([_f(g) for g in spec.gravity]), np.zeros(3))
     return model, model.createData()
