@@ -35,6 +35,7 @@ import sympy as sp
 from symdyn.robot.kinematics import tool_transform
 from symdyn.robot.mass_properties import inertia_entries, inertia_matrix, rotated
 from symdyn.robot.spec import RobotSpec
+from symdyn.robot.urdf_numbers import plain_numbers
 
 __all__ = ["Body", "link_bodies", "payload_body", "about_origin"]
 
@@ -57,7 +58,8 @@ def payload_body(robot: RobotSpec) -> Body | None:
     """The payload expressed in link frame n (``None`` without a payload).
 
     Its centre of mass is ``R c + p`` and its inertia ``R I Rᵀ``, with ``(R, p)`` the
-    tool frame in link frame n: linear in the payload's values.
+    tool frame in link frame n: linear in the payload's values, with coefficients as
+    plain numbers (see :func:`_plain`).
     """
     payload = robot.payload
     if payload is None:
@@ -66,8 +68,33 @@ def payload_body(robot: RobotSpec) -> Body | None:
     rotation, translation = tool[:3, :3], tool[:3, 3]
     com = rotation * sp.Matrix(payload.com) + translation
     inertia = rotated(inertia_matrix(payload.inertia), rotation)
-    return Body(sp.sympify(payload.mass), tuple(sp.expand(c) for c in com),
-                tuple(sp.expand(e) for e in inertia_entries(inertia)))
+    return Body(sp.sympify(payload.mass), _plain(com), _plain(inertia_entries(inertia)))
+
+
+def _plain(entries) -> tuple:
+    """Entries linear in the payload's values with plain-number coefficients.
+
+    The coefficients are products of the tool rotation's sines and cosines; like the
+    values a URDF import computes (:func:`symdyn.robot.urdf_numbers.plain_numbers`),
+    an irrational one becomes the exact decimal of its 30-digit value, so the
+    payload's terms stay one number times one value each instead of long products
+    of sines and cosines of the tool's angles.
+    """
+    expanded = [sp.expand(e) for e in entries]
+    symbols = sorted(set().union(*(e.free_symbols for e in expanded)), key=str)
+    if not symbols:
+        return plain_numbers(expanded)[0]
+    polys = [sp.Poly(e, *symbols) for e in expanded]
+    terms = [poly.terms() for poly in polys]
+    coefficients = plain_numbers([c for entry in terms for _, c in entry])[0]
+    out, k = [], 0
+    for entry in terms:
+        total = sp.Integer(0)
+        for monomial, _ in entry:
+            total += coefficients[k] * sp.Mul(*(s ** e for s, e in zip(symbols, monomial)))
+            k += 1
+        out.append(total)
+    return tuple(out)
 
 
 def link_bodies(robot: RobotSpec, links=None) -> tuple[tuple, ...]:

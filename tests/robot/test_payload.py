@@ -91,15 +91,17 @@ def test_substitution_reaches_the_payload_and_checks_it_again():
 
 
 def test_payload_body_is_placed_by_the_tool_frame():
-    """com R·c + p and inertia R·I·Rᵀ, with R and p written out here (URDF's rpy)."""
+    """com R·c + p and inertia R·I·Rᵀ, with R and p written out here (URDF's rpy), to the
+    30 digits of the plain-number policy."""
     robot = _arm(TOOL + "\n" + PAYLOAD)
     body = payload_body(robot)
     roll, pitch, yaw = R(3, 10), R(-2, 10), R(5, 10)
     rotation = sp.rot_axis3(-yaw) * sp.rot_axis2(-pitch) * sp.rot_axis1(-roll)  # Rz Ry Rx
     com = rotation * sp.Matrix(robot.payload.com) + sp.Matrix([R(1, 20), 0, R(1, 10)])
     inertia = rotation * robot.payload.inertia_matrix * rotation.T
-    assert (sp.Matrix(body.com) - com).applyfunc(sp.simplify) == sp.zeros(3, 1)
-    assert (body.inertia_matrix - inertia).applyfunc(sp.simplify) == sp.zeros(3, 3)
+    assert all(abs(sp.N(x, 40)) < 1e-29 for x in sp.Matrix(body.com) - com)
+    assert all(abs(sp.N(x, 40)) < 1e-31 for x in body.inertia_matrix - inertia)
+    assert all(x.is_Rational for x in body.com + body.inertia)
     assert [len(bodies) for bodies in link_bodies(robot)] == [1, 2]
 
 
@@ -202,6 +204,17 @@ def test_base_parameters_regroup_the_payload_into_link_n():
         x = rng.uniform(-2, 2, 6)
         difference = _numeric(dyn, base.Y * sp.Matrix(base.parameters) - dyn.tau, x)
         assert np.max(np.abs(difference)) <= 1e-11
+
+
+def test_payload_given_as_parameters_keeps_one_number_per_term():
+    robot = _arm("parameters: [mp, cx, Ixx]\n" + TOOL + "\npayload: {mass: mp, "
+                 "com: [cx, 0, 0], inertia: [Ixx, 0, 0, 0, 0, 0]}")
+    body = payload_body(robot)
+    for entry in body.com + body.inertia:
+        for term in sp.Add.make_args(entry):
+            coefficient, rest = term.as_coeff_Mul()
+            assert coefficient.is_Rational and not rest.atoms(sp.cos, sp.sin)
+    assert body.com[0].coeff(sp.Symbol("cx")) != 0
 
 
 def test_with_payload_declares_ten_parameters():
