@@ -19,6 +19,7 @@ from __future__ import annotations
 import numpy as np
 
 from symdyn.errors import SymdynError
+from symdyn.robot.bodies import link_bodies
 from symdyn.robot.spec import RobotSpec
 
 __all__ = ["potential_energy", "kinetic_energy", "com_positions"]
@@ -32,10 +33,18 @@ def _float(expr, what: str) -> float:
 
 def com_positions(robot: RobotSpec, q) -> np.ndarray:
     """Centres of mass of every link in the base frame, shape ``(..., n, 3)``."""
+    return _body_positions(robot, q, payload=False)
+
+
+def _body_positions(robot: RobotSpec, q, payload: bool = True) -> np.ndarray:
+    """Centres of mass of every body (:func:`symdyn.robot.bodies.link_bodies`, the payload
+    last when *payload*) in the base frame, shape ``(..., bodies, 3)``."""
     q = np.asarray(q, dtype=float)
     lead = q.shape[:-1]
     T = np.broadcast_to(np.eye(4), lead + (4, 4)).copy()
-    out = np.empty(lead + (robot.n, 3))
+    bodies = link_bodies(robot) if payload else tuple((link,) for link in robot.links)
+    out = np.empty(lead + (sum(map(len, bodies)), 3))
+    k = 0
     for i, link in enumerate(robot.links):
         a = _float(link.a, "a")
         alpha = _float(link.alpha, "alpha")
@@ -58,16 +67,20 @@ def com_positions(robot: RobotSpec, q) -> np.ndarray:
             A[..., 2, :] = np.stack([st * sa, ct * sa, 0 * ct + ca, ca * d], axis=-1)
         A[..., 3, 3] = 1.0
         T = T @ A
-        c = np.array([_float(x, "com") for x in link.com] + [1.0])
-        out[..., i, :] = (T @ c)[..., :3]
+        for body in bodies[i]:
+            c = np.array([_float(x, "com") for x in body.com] + [1.0])
+            out[..., k, :] = (T @ c)[..., :3]
+            k += 1
     return out
 
 
 def potential_energy(robot: RobotSpec, q) -> np.ndarray:
-    """Gravitational potential energy ``−Σ mᵢ g·p_cᵢ`` at the states q, shape ``(...)``."""
+    """Gravitational potential energy ``−Σ mᵢ g·p_cᵢ`` at the states q, shape ``(...)``;
+    the payload's included."""
     g = np.array([_float(x, "gravity") for x in robot.gravity])
-    masses = np.array([_float(link.mass, "mass") for link in robot.links])
-    positions = com_positions(robot, q)
+    masses = np.array([_float(body.mass, "mass") for bodies in link_bodies(robot)
+                       for body in bodies])
+    positions = _body_positions(robot, q)
     return -np.einsum("...ik,k,i->...", positions, g, masses)
 
 

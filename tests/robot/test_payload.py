@@ -221,3 +221,18 @@ def test_with_payload_declares_ten_parameters():
     robot = with_payload(_arm(""))
     assert robot.payload.mass == sp.Symbol("mP")
     assert robot.params[-10:] == tuple(sp.Symbol(n) for n in PAYLOAD_PARAMETERS)
+
+
+def test_potential_energy_counts_the_payload():
+    """∂V/∂q of the numeric potential energy (its own forward kinematics) is G."""
+    from symdyn.methods import derive
+    from symdyn.run.energy import potential_energy
+    robot = _arm(TOOL + "\n" + PAYLOAD)
+    dyn = derive(robot, "newton_euler")
+    q, step = np.array([0.3, -0.7]), 1e-6
+    gradient = [(potential_energy(robot, q + step * e) - potential_energy(robot, q - step * e))
+                / (2 * step) for e in np.eye(2)]
+    gravity = _numeric(dyn, dyn.G, list(q) + [0] * 4)
+    assert np.allclose(gradient, gravity, rtol=1e-7, atol=1e-8)
+    bare = derive(replace(robot, payload=None), "newton_euler")
+    assert not np.allclose(gravity, _numeric(bare, bare.G, list(q) + [0] * 4), atol=1e-3)
