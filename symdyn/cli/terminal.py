@@ -163,6 +163,9 @@ def robot_info(spec: RobotSpec, width: int | None = None) -> str:
              "inertia [Ixx, Iyy, Izz, Ixy, Iyz, Ixz] (kg m^2)")]
     rows += [(str(k), _short(link.mass), _vector(link.com), _vector(link.inertia))
              for k, link in enumerate(spec.links, start=1)]
+    if spec.payload is not None:    # com and inertia in the tool frame
+        rows.append(("payload (tool frame)", _short(spec.payload.mass),
+                     _vector(spec.payload.com), _vector(spec.payload.inertia)))
     lines += _table(rows)
     if any(link.motor or link.friction for link in spec.links):
         lines += ["", "motors and friction (motor side; the joint sees G^2 Jm, G^2 B qd and "
