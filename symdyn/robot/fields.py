@@ -28,12 +28,14 @@ PHYSICAL_MODES = ("check", "warn")
 
 
 LINK_FIELDS = ("joint", "a", "alpha", "d", "theta", "mass", "com", "inertia", "motor",
-               "friction", "limits", "point_masses", "actuator")
+               "friction", "limits", "velocity_limit", "torque_limit", "point_masses",
+               "actuator")
 
 
 #: Fields of a link in a ``convention: urdf`` spec (joint placement instead of DH).
 PLACEMENT_FIELDS = ("joint", "origin", "axis", "mass", "com", "inertia", "inertia_rpy",
-                    "motor", "friction", "limits", "point_masses", "actuator")
+                    "motor", "friction", "limits", "velocity_limit", "torque_limit",
+                    "point_masses", "actuator")
 
 
 DH_FIELDS = ("a", "alpha", "d", "theta")

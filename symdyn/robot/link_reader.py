@@ -93,12 +93,14 @@ def parse_link(ctx: SpecContext, raw: Any, index: int, symbolic: bool,
     limits = None
     if "limits" in raw:
         limits = ctx.vector(raw["limits"], ("lower", "upper"), index, "limits")
+    velocity_limit, torque_limit = (ctx.value(raw[key], index, key) if key in raw else None
+                                    for key in ("velocity_limit", "torque_limit"))
     actuator = _parse_actuator(ctx, raw, index)
     if actuator is not None:
         motor = MotorSpec(actuator.Jm, actuator.gear)
     return LinkSpec(joint=joint, a=a, alpha=alpha, d=d, theta=theta, mass=mass, com=com,
                     inertia=inertia, motor=motor, friction=friction, limits=limits,
-                    actuator=actuator, origin=origin, axis=axis)
+                    velocity_limit=velocity_limit, torque_limit=torque_limit, actuator=actuator, origin=origin, axis=axis)
 
 
 def _parse_actuator(ctx: SpecContext, raw: dict, index: int) -> ActuatorSpec | None:

@@ -118,6 +118,10 @@ class LinkSpec:
     motor: MotorSpec | None = None
     friction: FrictionSpec | None = None
     limits: tuple[sp.Expr, sp.Expr] | None = None
+    #: Largest joint speed ``|qd|`` (rad/s or m/s, joint side), if the spec gives one.
+    velocity_limit: sp.Expr | None = None
+    #: Largest joint torque or force ``|tau|`` (N m or N, joint side), if given.
+    torque_limit: sp.Expr | None = None
     #: DC-motor actuator; when given, ``motor`` holds its Jm and gear.
     actuator: ActuatorSpec | None = None
     #: ``convention: urdf`` only: the fixed transforms from the parent link frame to the
@@ -282,6 +286,9 @@ class RobotSpec:
                                        tuple(sub(c) for c in link.friction.coulomb))
                           if link.friction else None),
                 limits=tuple(sub(x) for x in link.limits) if link.limits else None,
+                velocity_limit=(sub(link.velocity_limit) if link.velocity_limit is not None
+                                else None),
+                torque_limit=sub(link.torque_limit) if link.torque_limit is not None else None,
                 actuator=(ActuatorSpec(*(sub(getattr(link.actuator, k))
                                          for k in ACTUATOR_FIELDS))
                           if link.actuator else None),

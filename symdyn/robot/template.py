@@ -61,6 +61,8 @@ _LINK = """\
     # motor: {{inertia: 200e-6, gear: 100}}             # armature Jm (kg*m^2), gear ratio G
     # friction: {{viscous: 1e-3, coulomb: [0.2, -0.2]}} # motor side: B, [Tc+, Tc-]
     # limits: [-pi, pi]                                 # rad (m for prismatic)
+    # velocity_limit: 3.0                               # |qd| bound, rad/s (m/s)
+    # torque_limit: 50                                  # |tau| bound, N*m (N), joint side
 """
 
 

@@ -269,9 +269,23 @@ class _Reader:
                     raise self.error(f"{where}<limit>", f"has lower {lower.text} > upper "
                                      f"{upper.text}")
                 limits = (lower, upper) if lower.value < upper.value else None
+        velocity, effort = (self.bound(limit, key, where) if limit is not None else None
+                            for key in ("velocity", "effort"))
         return UrdfJoint(name=name, kind="prismatic" if kind == "prismatic" else "revolute",
                          xyz=xyz, rpy=rpy, axis=axis, limits=limits,
-                         continuous=kind == "continuous")
+                         continuous=kind == "continuous", velocity_limit=velocity,
+                         torque_limit=effort)
+
+    def bound(self, limit, key: str, where: str) -> Value | None:
+        """``<limit velocity=..>`` or ``<limit effort=..>``: a positive bound, or None
+        when absent or 0 (which URDF files use for "not given")."""
+        if limit.get(key) is None:
+            return None
+        value = self.number(limit.get(key), f"{where}<limit {key}>")
+        if value.value < 0:
+            raise self.error(f"{where}<limit {key}>", f"is {value.text}; a bound must be "
+                             ">= 0 (0: none)")
+        return value if value.value > 0 else None
 
     def part(self, link: str, path: tuple) -> Part | None:
         element = self.links[link]

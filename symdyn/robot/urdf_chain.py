@@ -38,6 +38,9 @@ class UrdfJoint:
     axis: tuple[Value, Value, Value]
     limits: tuple[Value, Value] | None
     continuous: bool = False
+    #: ``<limit velocity>`` and ``<limit effort>`` when positive (URDF: joint side).
+    velocity_limit: Value | None = None
+    torque_limit: Value | None = None
 
 
 @dataclass(frozen=True)

@@ -149,6 +149,11 @@ def spec_text(chain: UrdfChain, name: str | None = None) -> str:
         if joint.limits:
             lines.append(f"    limits: {_list(joint.limits):<20} # joint \"{joint.name}\" "
                          "<limit lower upper>")
+        for key, value, attribute in (("velocity_limit", joint.velocity_limit, "velocity"),
+                                      ("torque_limit", joint.torque_limit, "effort")):
+            if value is not None:
+                lines.append(f"    {key}: {_value(value):<{26 - len(key)}} # joint "
+                             f"\"{joint.name}\" <limit {attribute}>")
     lines += _tool_lines(chain)
     return "\n".join(lines) + "\n"
 
@@ -286,8 +291,9 @@ def urdf_element(chain: UrdfChain, link: int | None, field: str | None) -> str |
         joint = body.origin[index].joint if index < len(body.origin) else body.joint.name
         sub = f' {match.group("sub")}' if match.group("sub") else ""
         return f'<joint name="{joint}"><origin{sub}>'
-    if name in ("axis", "limits"):
-        tag = {"axis": "<axis xyz>", "limits": "<limit>"}[name]
+    if name in ("axis", "limits", "velocity_limit", "torque_limit"):
+        tag = {"axis": "<axis xyz>", "limits": "<limit>", "velocity_limit": "<limit velocity>",
+               "torque_limit": "<limit effort>"}[name]
         return f'<joint name="{body.joint.name}">{tag}'
     if name in _INERTIAL:
         if not body.parts:

@@ -232,6 +232,11 @@ def check_link(ctx: SpecContext, link, index: int, strict: bool):
         if sign_of(high - low) in (0, -1):
             raise ctx.error("limits must be [lower, upper] with lower < upper, got "
                             f"[{short_text(low)}, {short_text(high)}]", index, "limits")
+    for key, what in (("velocity_limit", "the largest joint speed |qd| (rad/s or m/s)"),
+                      ("torque_limit", "the largest joint torque |tau| (N m or N)")):
+        value = getattr(link, key)
+        if value is not None and sign_of(value) in (0, -1):
+            raise ctx.error(f"{key} must be > 0: {what}, got {short_text(value)}", index, key)
 
 
 def check_actuator(ctx: SpecContext, actuator, index: int) -> None:

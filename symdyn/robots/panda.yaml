@@ -30,6 +30,8 @@ links:
     com: [0.003875, 0.002081, -0.04762] # link "panda_link1" <inertial><origin xyz>
     inertia: [0.70337, 0.70661, 0.009117, -0.000139, 0.019169, 0.006772]   # link "panda_link1" <inertia> ixx iyy izz ixy iyz ixz
     limits: [-2.9671, 2.9671]    # joint "panda_joint1" <limit lower upper>
+    velocity_limit: 2.5          # joint "panda_joint1" <limit velocity>
+    torque_limit: 87             # joint "panda_joint1" <limit effort>
   - joint: revolute             # joint "panda_joint2" (revolute)
     origin:
       - {xyz: [0, 0, 0], rpy: [-pi/2, 0, 0]}   # joint "panda_joint2" <origin>; -1.57079632679 read as -pi/2
@@ -38,6 +40,8 @@ links:
     com: [-0.003141, -0.02872, 0.003495] # link "panda_link2" <inertial><origin xyz>
     inertia: [0.007962, 0.02811, 0.025995, -0.003925, 0.000704, 0.010254]   # link "panda_link2" <inertia> ixx iyy izz ixy iyz ixz
     limits: [-1.8326, 1.8326]    # joint "panda_joint2" <limit lower upper>
+    velocity_limit: 2.5          # joint "panda_joint2" <limit velocity>
+    torque_limit: 87             # joint "panda_joint2" <limit effort>
   - joint: revolute             # joint "panda_joint3" (revolute)
     origin:
       - {xyz: [0, -0.316, 0], rpy: [pi/2, 0, 0]}   # joint "panda_joint3" <origin>; 1.57079632679 read as pi/2
@@ -46,6 +50,8 @@ links:
     com: [0.027518, 0.039252, -0.066502] # link "panda_link3" <inertial><origin xyz>
     inertia: [0.037242, 0.036155, 0.01083, -0.004761, -0.012805, -0.011396]   # link "panda_link3" <inertia> ixx iyy izz ixy iyz ixz
     limits: [-2.9671, 2.9671]    # joint "panda_joint3" <limit lower upper>
+    velocity_limit: 2.5          # joint "panda_joint3" <limit velocity>
+    torque_limit: 87             # joint "panda_joint3" <limit effort>
   - joint: revolute             # joint "panda_joint4" (revolute)
     origin:
       - {xyz: [0.0825, 0, 0], rpy: [pi/2, 0, 0]}   # joint "panda_joint4" <origin>; 1.57079632679 read as pi/2
@@ -54,6 +60,8 @@ links:
     com: [-0.05317, 0.104419, 0.027454] # link "panda_link4" <inertial><origin xyz>
     inertia: [0.025853, 0.019552, 0.028323, 0.007796, 0.008641, -0.001332]   # link "panda_link4" <inertia> ixx iyy izz ixy iyz ixz
     limits: [-3.1416, -0.4]      # joint "panda_joint4" <limit lower upper>
+    velocity_limit: 2.5          # joint "panda_joint4" <limit velocity>
+    torque_limit: 87             # joint "panda_joint4" <limit effort>
   - joint: revolute             # joint "panda_joint5" (revolute)
     origin:
       - {xyz: [-0.0825, 0.384, 0], rpy: [-pi/2, 0, 0]}   # joint "panda_joint5" <origin>; -1.57079632679 read as -pi/2
@@ -62,6 +70,8 @@ links:
     com: [-0.011953, 0.041065, -0.038437] # link "panda_link5" <inertial><origin xyz>
     inertia: [0.035549, 0.029474, 0.008627, -0.002117, 0.000229, -0.004037]   # link "panda_link5" <inertia> ixx iyy izz ixy iyz ixz
     limits: [-2.9671, 2.9671]    # joint "panda_joint5" <limit lower upper>
+    velocity_limit: 3            # joint "panda_joint5" <limit velocity>
+    torque_limit: 12             # joint "panda_joint5" <limit effort>
   - joint: revolute             # joint "panda_joint6" (revolute)
     origin:
       - {xyz: [0, 0, 0], rpy: [pi/2, 0, 0]}   # joint "panda_joint6" <origin>; 1.57079632679 read as pi/2
@@ -70,6 +80,8 @@ links:
     com: [0.060149, -0.014117, -0.010517] # link "panda_link6" <inertial><origin xyz>
     inertia: [0.001964, 0.004354, 0.005433, 0.000109, 0.000341, -0.001158]   # link "panda_link6" <inertia> ixx iyy izz ixy iyz ixz
     limits: [-0.0873, 3.8223]    # joint "panda_joint6" <limit lower upper>
+    velocity_limit: 3            # joint "panda_joint6" <limit velocity>
+    torque_limit: 12             # joint "panda_joint6" <limit effort>
   - joint: revolute             # joint "panda_joint7" (revolute)
     origin:
       - {xyz: [0.088, 0, 0], rpy: [pi/2, 0, 0]}   # joint "panda_joint7" <origin>; 1.57079632679 read as pi/2
@@ -80,5 +92,7 @@ links:
     com: [3867742437/367761000050, -781859886/183880500025, 453059486447/7355220001000]
     inertia: [46028967134783763430636793/3677610000500000000000000000, 18437697921786645770688089/1838805000250000000000000000, 17707692520215826033680473/3677610000500000000000000000, -393504270049388589789469/919402500125000000000000000, -681277252610374392202029/919402500125000000000000000, -4398421560422392890132889/3677610000500000000000000000]
     limits: [-2.9671, 2.9671]    # joint "panda_joint7" <limit lower upper>
+    velocity_limit: 3            # joint "panda_joint7" <limit velocity>
+    torque_limit: 12             # joint "panda_joint7" <limit effort>
 tool:                            # link "panda_link8" in the last link frame
   - {xyz: [0, 0, 0.107], rpy: [0, 0, 0]}   # fixed joint "panda_joint8" <origin>

@@ -32,6 +32,8 @@ links:
     com: [0, -0.00193, -0.02561] # link "shoulder_link" <inertial><origin xyz>
     inertia: [0.010267499999999999, 0.010267499999999999, 0.00666, 0, 0, 0]   # link "shoulder_link" <inertia> ixx iyy izz ixy iyz ixz
     limits: [-6.283185307179586, 6.283185307179586] # joint "shoulder_pan_joint" <limit lower upper>
+    velocity_limit: 3.141592653589793 # joint "shoulder_pan_joint" <limit velocity>
+    torque_limit: 150            # joint "shoulder_pan_joint" <limit effort>
   - joint: revolute             # joint "shoulder_lift_joint" (revolute)
     origin:
       - {xyz: [0, 0, 0], rpy: [pi/2, 0, 0]}   # joint "shoulder_lift_joint" <origin>; 1.5707963267948966 read as pi/2
@@ -41,6 +43,8 @@ links:
     inertia: [0.13388583541666665, 0.13388583541666665, 0.0151074, 0, 0, 0]   # link "upper_arm_link" <inertia> ixx iyy izz ixy iyz ixz
     inertia_rpy: [0, pi/2, 0]   # link "upper_arm_link" <inertial><origin rpy>; 1.5707963267948966 read as pi/2
     limits: [-6.283185307179586, 6.283185307179586] # joint "shoulder_lift_joint" <limit lower upper>
+    velocity_limit: 3.141592653589793 # joint "shoulder_lift_joint" <limit velocity>
+    torque_limit: 150            # joint "shoulder_lift_joint" <limit effort>
   - joint: revolute             # joint "elbow_joint" (revolute)
     origin:
       - {xyz: [-0.425, 0, 0], rpy: [0, 0, 0]}   # joint "elbow_joint" <origin>
@@ -50,6 +54,8 @@ links:
     inertia: [0.03120936758333333, 0.03120936758333333, 0.004095, 0, 0, 0]   # link "forearm_link" <inertia> ixx iyy izz ixy iyz ixz
     inertia_rpy: [0, pi/2, 0]   # link "forearm_link" <inertial><origin rpy>; 1.5707963267948966 read as pi/2
     limits: [-3.141592653589793, 3.141592653589793] # joint "elbow_joint" <limit lower upper>
+    velocity_limit: 3.141592653589793 # joint "elbow_joint" <limit velocity>
+    torque_limit: 150            # joint "elbow_joint" <limit effort>
   - joint: revolute             # joint "wrist_1_joint" (revolute)
     origin:
       - {xyz: [-0.3922, 0, 0.1333], rpy: [0, 0, 0]}   # joint "wrist_1_joint" <origin>
@@ -58,6 +64,8 @@ links:
     com: [0, -0.01634, -0.0018]  # link "wrist_1_link" <inertial><origin xyz>
     inertia: [0.0025599, 0.0025599, 0.0021942, 0, 0, 0]   # link "wrist_1_link" <inertia> ixx iyy izz ixy iyz ixz
     limits: [-6.283185307179586, 6.283185307179586] # joint "wrist_1_joint" <limit lower upper>
+    velocity_limit: 3.141592653589793 # joint "wrist_1_joint" <limit velocity>
+    torque_limit: 28             # joint "wrist_1_joint" <limit effort>
   - joint: revolute             # joint "wrist_2_joint" (revolute)
     origin:
       - {xyz: [0, -0.0997, -0.00000000002044881182297852], rpy: [pi/2, 0, 0]}   # joint "wrist_2_joint" <origin>; 1.5707963267948966 read as pi/2
@@ -66,6 +74,8 @@ links:
     com: [0, 0.01634, -0.0018]   # link "wrist_2_link" <inertial><origin xyz>
     inertia: [0.0025599, 0.0025599, 0.0021942, 0, 0, 0]   # link "wrist_2_link" <inertia> ixx iyy izz ixy iyz ixz
     limits: [-6.283185307179586, 6.283185307179586] # joint "wrist_2_joint" <limit lower upper>
+    velocity_limit: 3.141592653589793 # joint "wrist_2_joint" <limit velocity>
+    torque_limit: 28             # joint "wrist_2_joint" <limit effort>
   - joint: revolute             # joint "wrist_3_joint" (revolute)
     origin:
       - {xyz: [0, 0.0996, -0.00000000002042830148012698], rpy: [pi/2, pi, pi]}   # joint "wrist_3_joint" <origin>; 1.5707963267948966 read as pi/2, 3.141592653589793 read as pi
@@ -74,6 +84,8 @@ links:
     com: [0, 0, -0.001159]       # link "wrist_3_link" <inertial><origin xyz>
     inertia: [0.00009890414008333333, 0.00009890414008333333, 0.0001321171875, 0, 0, 0]   # link "wrist_3_link" <inertia> ixx iyy izz ixy iyz ixz
     limits: [-6.283185307179586, 6.283185307179586] # joint "wrist_3_joint" <limit lower upper>
+    velocity_limit: 3.141592653589793 # joint "wrist_3_joint" <limit velocity>
+    torque_limit: 28             # joint "wrist_3_joint" <limit effort>
 tool:                            # link "tool0" in the last link frame
   - {xyz: [0, 0, 0], rpy: [0, -pi/2, -pi/2]}   # fixed joint "wrist_3-flange" <origin>; -1.5707963267948966 read as -pi/2
   - {xyz: [0, 0, 0], rpy: [pi/2, 0, pi/2]}   # fixed joint "flange-tool0" <origin>; 1.5707963267948966 read as pi/2

@@ -478,6 +478,28 @@ def test_symbolic_limits_are_accepted():
     assert robot.links[0].limits == (-sp.Symbol("qmax"), sp.Symbol("qmax"))
 
 
+@pytest.mark.parametrize("field", ["velocity_limit", "torque_limit"])
+@pytest.mark.parametrize("value", [0, -1.5, "-pi", "0*2"])
+def test_speed_and_torque_limits_must_be_positive(field, value):
+    rejected(doc([link(), link(**{field: value})]), f"{field} must be > 0", link=2,
+             field=field)
+
+
+@pytest.mark.parametrize("field", ["velocity_limit", "torque_limit"])
+@pytest.mark.parametrize("value, part", [([1, 2], "a list"), (True, "true"),
+                                         ("fast", "fast")])
+def test_speed_and_torque_limits_must_be_numbers(field, value, part):
+    err = rejected(doc([link(**{field: value})]), link=1, field=field)
+    assert part in str(err).lower()
+
+
+def test_speed_and_torque_limits_are_read():
+    robot = load(doc([link(velocity_limit=3.9, torque_limit="2*48.8"), link()]))
+    assert robot.links[0].velocity_limit == sp.Rational(39, 10)
+    assert robot.links[0].torque_limit == sp.Rational(488, 5)
+    assert robot.links[1].velocity_limit is None and robot.links[1].torque_limit is None
+
+
 # --------------------------------------------------------------------------- values
 
 @pytest.mark.parametrize("field", ["a", "mass", "theta"])

@@ -315,6 +315,22 @@ def test_continuous_limits_and_visuals():
     limited = load_spec_text(spec_text(read_urdf_text(
         _arm("revolute", '<limit lower="-1.5" upper="2" effort="1" velocity="1"/>'), "a.urdf")))
     assert limited.links[0].limits == (sp.Rational(-3, 2), 2)
+    assert limited.links[0].velocity_limit == 1 and limited.links[0].torque_limit == 1
+
+
+def test_velocity_and_effort_limits_are_imported():
+    """``<limit velocity= effort=>`` become velocity_limit and torque_limit; 0 means none."""
+    robot = load_spec_text(spec_text(read_urdf_text(
+        _arm("revolute", '<limit lower="-1" upper="1" effort="87.5" velocity="2.175"/>'),
+        "a.urdf")))
+    assert robot.links[0].velocity_limit == sp.Rational(2175, 1000)
+    assert robot.links[0].torque_limit == sp.Rational(175, 2)
+    unbounded = load_spec_text(spec_text(read_urdf_text(
+        _arm("revolute", '<limit lower="-1" upper="1" effort="0" velocity="0"/>'), "a.urdf")))
+    assert unbounded.links[0].velocity_limit is None and unbounded.links[0].torque_limit is None
+    with pytest.raises(SpecError, match=r'a.urdf: <joint name="j1"><limit velocity> is -2'):
+        read_urdf_text(_arm("revolute", '<limit lower="-1" upper="1" effort="1" '
+                                        'velocity="-2"/>'), "a.urdf")
 
 
 def test_near_right_angle_rpy_warns_like_a_spec():
