@@ -35,15 +35,15 @@ import sys
 
 from symdyn._version import __version__
 from symdyn.dynamics.result import Dynamics
-from symdyn.errors import CodegenError, SpecError, SpecWarning, SymdynError
+from symdyn.errors import CodegenError, PlanningError, SpecError, SpecWarning, SymdynError
 from symdyn.methods import derive
 from symdyn.robot.loader import bundled_robots, load_robot
 from symdyn.robot.spec import RobotSpec
 
 __all__ = ["__version__", "load_robot", "bundled_robots", "derive", "check_equivalence",
            "generate", "emit", "Dynamics", "RobotSpec", "SymdynError", "SpecError",
-           "CodegenError", "SpecWarning", "trajectory", "analyse", "simulate", "regressor",
-           "pointmass", "PUBLIC_MODULES"]
+           "CodegenError", "PlanningError", "SpecWarning", "trajectory", "analyse", "simulate", "regressor",
+           "pointmass", "optimal", "PUBLIC_MODULES"]
 
 #: The documented module names at the top of the package, and the module each one is.
 PUBLIC_MODULES = {
@@ -52,6 +52,7 @@ PUBLIC_MODULES = {
     "simulation": "symdyn.run.simulation",
     "analysis": "symdyn.run.analysis",
     "compare": "symdyn.run.compare",
+    "optimal": "symdyn.run.optimal",
     "energy": "symdyn.run.energy",
     "pointmass": "symdyn.robot.point_masses",
     "inertia": "symdyn.robot.inertia",

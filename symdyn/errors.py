@@ -6,7 +6,7 @@ All errors raised for user input derive from :class:`SymdynError`, so a caller
 
 from __future__ import annotations
 
-__all__ = ["SymdynError", "SpecError", "CodegenError", "SpecWarning"]
+__all__ = ["SymdynError", "SpecError", "CodegenError", "PlanningError", "SpecWarning"]
 
 
 class SymdynError(Exception):
@@ -56,6 +56,24 @@ class SpecError(SymdynError, ValueError):
 
 class CodegenError(SymdynError):
     """Code generation could not produce or write its output."""
+
+
+class PlanningError(SymdynError):
+    """A motion that cannot be planned: a goal outside the limits, no feasible solution.
+
+    ``status`` says which (``"outside_position_limits"``, or Ipopt's return status such
+    as ``"Infeasible_Problem_Detected"``); the CLI exits 1 (the request failed), not 2.
+
+    Examples
+    --------
+    >>> err = PlanningError("goal: joint 2 is outside its limits", status="outside_position_limits")
+    >>> err.status
+    'outside_position_limits'
+    """
+
+    def __init__(self, message: str, *, status: str = "infeasible"):
+        self.status = status
+        super().__init__(message)
 
 
 class SpecWarning(UserWarning):

@@ -379,6 +379,11 @@ from symdyn.cli.identify import identify_command  # noqa: E402
 
 main.add_command(identify_command(user_errors))
 
+# -- symdyn plan: implementation in symdyn/cli/plan.py
+from symdyn.cli.plan import plan_command  # noqa: E402
+
+main.add_command(plan_command(user_errors))
+
 
 def run() -> None:  # pragma: no cover - console entry point wrapper
     main()

@@ -240,7 +240,7 @@ def resolved_route(spec: RobotSpec, route: str, derivatives: bool = False) -> st
 
 def generated_sources(robot: RobotSpec | Dynamics, route: str = "cheapest",
                       progress: Callable[[str], None] | None = None) -> Path:
-    """The folder of the robot's generated C and numpy code (built once, then cached).
+    """The folder of the robot's generated C, numpy and CasADi code (built once, then cached).
 
     Parameters
     ----------
@@ -252,8 +252,8 @@ def generated_sources(robot: RobotSpec | Dynamics, route: str = "cheapest",
     Returns
     -------
     Path
-        A folder holding ``NAME.h``, ``NAME.c``, ``NAME_numpy.py`` and
-        ``meta.json`` (name, n, params, per-function operation counts and
+        A folder holding ``NAME.h``, ``NAME.c``, ``NAME_numpy.py``, ``NAME_casadi.py``
+        and ``meta.json`` (name, n, params, per-function operation counts and
         formulations, the route).
     """
     from symdyn.codegen.targets import prepare_functions, render_targets
@@ -273,7 +273,7 @@ def generated_sources(robot: RobotSpec | Dynamics, route: str = "cheapest",
         raise CodegenError(f"the program of {spec.name} lacks {', '.join(missing)}")
     functions = prepare_functions(emission)
     files = {}
-    files.update(render_targets(("c", "numpy"), spec, functions, emission.params))
+    files.update(render_targets(("c", "numpy", "casadi"), spec, functions, emission.params))
     meta = {"name": spec.name, "n": spec.n, "params": [p.name for p in emission.params],
             "route": key_route, "symdyn": __version__,
             "actuated": "xdot" in emission.functions,

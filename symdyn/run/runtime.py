@@ -75,7 +75,7 @@ from symdyn.errors import CodegenError, SymdynError
 from symdyn.robot.loader import load_robot
 from symdyn.verify.singular_mass import refuse_forward_dynamics, singular_state_message
 
-__all__ = ["load", "Runtime", "cache_dir", "spec_fingerprint", "generated_sources",
+__all__ = ["load", "casadi_functions", "Runtime", "cache_dir", "spec_fingerprint", "generated_sources",
            "compile_library", "ROUTES", "RUNTIME_BACKENDS", "DYNAMICS_FUNCTIONS", "Tableau",
            "TorqueCallback", "IntegratorStats"]
 
@@ -561,3 +561,39 @@ def load(robot, *, backend: str = "c", route: str = "auto", strict: bool = False
     with _memo_lock:
         _memo.setdefault(key, runtime)
         return _memo[key]
+
+
+def casadi_functions(robot, *, route: str = "auto", strict: bool = False,
+                     progress: Callable[[str], None] | None = None) -> dict:
+    """The robot's generated CasADi functions, from the same cached build as :func:`load`.
+
+    Parameters
+    ----------
+    robot, route, strict, progress
+        As for :func:`load`.
+
+    Returns
+    -------
+    dict of casadi.Function
+        ``functions()`` of the build's ``NAME_casadi.py`` (SX): ``M``, ``C``, ``G``, ``F``,
+        ``tau``, ``qdd``, the kinematics and, in every build but the quick one, the
+        derivatives; inputs are column vectors (and ``params`` last, with free parameters).
+
+    Examples
+    --------
+    >>> fns = casadi_functions("twolink", route="newton_euler")
+    >>> [float(x) for x in fns["G"]([0, 0]).full().ravel()] == list(load(
+    ...     "twolink", route="newton_euler").G([0.0, 0.0]))
+    True
+    """
+    if route not in ROUTES:
+        raise CodegenError(f"unknown route {route!r}; choose one of {', '.join(ROUTES)}")
+    source = robot if isinstance(robot, Dynamics) else load_robot(robot, strict=strict)
+    if not isinstance(source, Dynamics):
+        route = resolved_route(source, route)
+    folder = generated_sources(source, route, progress)
+    meta = json.loads((folder / "meta.json").read_text(encoding="utf-8"))
+    path = folder / f"{meta['name']}_casadi.py"
+    if not path.is_file():
+        raise CodegenError(f"the cached build {folder} has no {path.name}")
+    return _import_numpy(path, meta["name"]).functions()

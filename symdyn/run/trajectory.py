@@ -14,7 +14,10 @@ shape ``(len(t), n)``).
   keeps within given speed and acceleration limits.
 - :func:`load` — a ``task.yaml`` waypoint file (docs/design.md):
   ``waypoints: [{t: 0, q: [...]}, ...]``, ``sample_rate`` in Hz (default 1000).
-  Values may be numbers or restricted expressions (``pi/2``).
+  Values may be numbers or restricted expressions (``pi/2``). Or dense
+  ``samples: {t: [...], q: [[..], ...], qd: [...], qdd: [...]}`` (a planned motion, as
+  :func:`save_samples` writes it): quintic Hermite segments between the samples
+  (:func:`from_samples`).
 
 Examples
 --------
@@ -34,6 +37,7 @@ import numpy as np
 from symdyn.errors import SpecError
 
 __all__ = ["Trajectory", "jtraj", "via", "scale_to_limits", "load", "bundled_tasks",
+           "from_samples", "save_samples",
            "quintic_coefficients",
            "DEFAULT_SAMPLE_RATE"]
 
@@ -398,8 +402,10 @@ def load(path, n: int | None = None) -> Trajectory:
         data = yaml.safe_load(text)
     except yaml.YAMLError as exc:
         raise SpecError(f"not valid YAML: {str(exc).splitlines()[0]}", source=source) from None
+    if isinstance(data, dict) and "samples" in data:
+        return _read_samples(data, source, n)
     if not isinstance(data, dict) or "waypoints" not in data:
-        raise SpecError("a trajectory file is a mapping with a waypoints list",
+        raise SpecError("a trajectory file is a mapping with a waypoints list or samples",
                         source=source)
     unknown = sorted(set(data) - {"waypoints", "sample_rate", "units", "description"})
     if unknown:
@@ -443,3 +449,91 @@ def load(path, n: int | None = None) -> Trajectory:
         raise SpecError(f"more than {_MAX_SAMPLES} samples; lower sample_rate",
                         source=source, field="sample_rate")
     return via(times, points, sample_rate=rate)
+
+
+# ------------------------------------------------------------ dense samples
+def from_samples(t, q, qd, qdd) -> Trajectory:
+    """The trajectory through dense samples: one quintic per interval matching q, q̇ and
+    q̈ at both ends (so a piecewise cubic or quintic is reproduced exactly).
+
+    Examples
+    --------
+    >>> fine = jtraj([0.0], [1.0], np.linspace(0, 2, 5))
+    >>> again = from_samples(fine.t, fine.q, fine.qd, fine.qdd)
+    >>> bool(np.allclose(again.at([0.7])[0], fine.at([0.7])[0]))
+    True
+    """
+    t = np.asarray(t, dtype=float)
+    q, qd, qdd = (np.asarray(x, dtype=float) for x in (q, qd, qdd))
+    h = np.diff(t)[:, None]
+    # each interval in its own unit time s = (t - t_i)/h_i, then scaled back by h_i^k
+    unit = quintic_coefficients(q[:-1], qd[:-1] * h, qdd[:-1] * h ** 2, q[1:], qd[1:] * h,
+                                qdd[1:] * h ** 2, 1.0)
+    coeffs = unit / h[..., None] ** np.arange(6)
+    return Trajectory(t, q, qd, qdd, t.copy(), coeffs)
+
+
+def save_samples(traj: Trajectory, path, description: str | None = None) -> Path:
+    """Write *traj*'s samples as a trajectory file ``samples: {t, q, qd, qdd}``
+    (read back by :func:`load`), full double precision.
+
+    Examples
+    --------
+    >>> import tempfile, os
+    >>> path = os.path.join(tempfile.mkdtemp(), "quintic.yaml")
+    >>> traj = jtraj([0.0, 1.0], [1.0, 0.0], np.linspace(0, 1, 11))
+    >>> _ = save_samples(traj, path)
+    >>> bool(np.array_equal(load(path).q, traj.q))
+    True
+    """
+    import yaml
+    data = {}
+    if description:
+        data["description"] = description
+    data["samples"] = {"t": [float(x) for x in traj.t],
+                       **{key: [[float(x) for x in row] for row in getattr(traj, key)]
+                          for key in ("q", "qd", "qdd")}}
+    path = Path(path)
+    path.write_text(yaml.safe_dump(data, sort_keys=False, default_flow_style=None,
+                                   width=1000), encoding="utf-8")
+    return path
+
+
+def _read_samples(data: dict, source: str, n: int | None) -> Trajectory:
+    """``samples: {t, q, qd, qdd}`` of a trajectory file, validated."""
+    unknown = sorted(set(data) - {"samples", "description"})
+    if unknown:
+        raise SpecError(f"unknown field(s) {', '.join(map(str, unknown))} beside samples; "
+                        "allowed is description", source=source)
+    raw = data["samples"]
+    keys = ("t", "q", "qd", "qdd")
+    if not isinstance(raw, dict) or set(raw) != set(keys):
+        got = ", ".join(map(str, raw)) if isinstance(raw, dict) else type(raw).__name__
+        raise SpecError(f"samples is a mapping of t, q, qd, qdd; got {got}", source=source,
+                        field="samples")
+    times = raw["t"]
+    if not isinstance(times, list) or len(times) < 2:
+        raise SpecError("t must be a list of at least 2 times", source=source,
+                        field="samples.t")
+    t = np.array([_number(source, v, f"samples.t[{i}]") for i, v in enumerate(times)])
+    bad = np.flatnonzero(np.diff(t) <= 0)
+    if bad.size:
+        raise SpecError(f"times must increase: t[{bad[0] + 1}] = {t[bad[0] + 1]:g} after "
+                        f"{t[bad[0]]:g}", source=source, field=f"samples.t[{bad[0] + 1}]")
+    arrays = {}
+    for key in keys[1:]:
+        rows = raw[key]
+        if not isinstance(rows, list) or len(rows) != len(t):
+            count = len(rows) if isinstance(rows, list) else type(rows).__name__
+            raise SpecError(f"needs {len(t)} rows (one per time), got {count}",
+                            source=source, field=f"samples.{key}")
+        width = n if n is not None else (len(rows[0]) if isinstance(rows[0], list) else 0)
+        values = []
+        for i, row in enumerate(rows):
+            if not isinstance(row, list) or len(row) != width or not row:
+                raise SpecError(f"each row has {width} joint values (the robot's joints), "
+                                f"got {row!r:.60}", source=source, field=f"samples.{key}[{i}]")
+            values.append([_number(source, v, f"samples.{key}[{i}][{j}]")
+                           for j, v in enumerate(row)])
+        arrays[key] = np.array(values)
+    return from_samples(t, arrays["q"], arrays["qd"], arrays["qdd"])
