@@ -21,8 +21,8 @@ is quadratic and q cubic, and the collocation constraints integrate that exactly
 dynamics ``τ(q, q̇, q̈)`` (:func:`symdyn.run.runtime.casadi_functions`, the SX graph
 inlined into the problem) at every knot and every interval midpoint (on the cubic), so
 the integrals are Simpson's rule per interval (the Hermite–Simpson quadrature) and an
-acceleration zig-zag between knots cannot hide from the cost. Position limits hold at
-the knots, velocity and torque limits at the knots and the midpoints. Between those
+acceleration zig-zag between knots cannot hide from the cost. The position, velocity
+and torque limits hold at the knots and the midpoints. Between those
 samples the planned torque is linear (as :func:`symdyn.simulate` plays a profile). Ipopt (``casadi.nlpsol``, exact Hessian) solves it, warm-started
 from the quintic (:func:`symdyn.trajectory.jtraj`) or the waypoint spline.
 
@@ -294,7 +294,8 @@ def _midpoint(q, qd, qdd, qdd_next, h):
 
 def _stage_functions(ca, tau_fn, n: int, objective: str | None, motors, smoothing: float):
     """The SX functions of one knot, ``(q, q̇, q̈) → (τ, integrand)``, and of one interval,
-    ``(q, q̇, q̈ at both ends, h) → (τ, integrand, q̇ at the midpoint; the 2n defects)``;
+    ``(q, q̇, q̈ at both ends, h) → (τ and integrand at the midpoint, the 2n defects, q and q̇
+    at the midpoint)``;
     mapped over the knots and intervals (*objective* None: no integrand)."""
     q, qd, qdd, q1, qd1, qdd1 = (ca.SX.sym(name, n) for name in
                                  ("q", "qd", "qdd", "q1", "qd1", "qdd1"))
@@ -311,7 +312,7 @@ def _stage_functions(ca, tau_fn, n: int, objective: str | None, motors, smoothin
     defects = ca.vertcat(qd1 - qd - h * (qdd + qdd1) / 2,
                          q1 - q - h * qd - h ** 2 * (2 * qdd + qdd1) / 6)
     interval = ca.Function("interval", [q, qd, qdd, q1, qd1, qdd1, h],
-                           [tau_mid, running(tau_mid, qdm), defects, qdm])
+                           [tau_mid, running(tau_mid, qdm), defects, qm, qdm])
     return knot, interval
 
 
@@ -464,7 +465,7 @@ def plan(robot, start=None, goal=None, duration: float | None = 2.0,
     knot, interval = _stage_functions(ca, tau_fn, n, None if free_time else objective,
                                       motors, energy_smoothing)
     tau_knots, run_knots = knot.map(count)(Q, QD, QDD)
-    tau_mids, run_mids, defects, qd_mids = interval.map(count - 1)(
+    tau_mids, run_mids, defects, q_mids, qd_mids = interval.map(count - 1)(
         Q[:, :-1], QD[:, :-1], QDD[:, :-1], Q[:, 1:], QD[:, 1:], QDD[:, 1:], h)
     if free_time:
         cost = T
@@ -477,9 +478,16 @@ def plan(robot, start=None, goal=None, duration: float | None = 2.0,
     if speed_rows:
         pieces.append(ca.vec(qd_mids[speed_rows, :]))
         g_upper.append(np.tile(vmax[speed_rows], count - 1))
+    g_lower = [-bound for bound in g_upper]
+    position_rows = np.flatnonzero(np.isfinite(lower) | np.isfinite(upper)).tolist()
+    if position_rows:     # the cubic halfway between knots (the knots are bounded below)
+        pieces.append(ca.vec(q_mids[position_rows, :]))
+        g_lower.append(np.tile(np.where(np.isfinite(lower), lower, -1e20)[position_rows],
+                               count - 1))
+        g_upper.append(np.tile(np.where(np.isfinite(upper), upper, 1e20)[position_rows],
+                               count - 1))
     g = ca.vertcat(*pieces)
-    g_upper = np.concatenate(g_upper)
-    g_lower = np.concatenate([np.zeros(2 * n * (count - 1)), -g_upper[2 * n * (count - 1):]])
+    g_lower, g_upper = np.concatenate(g_lower), np.concatenate(g_upper)
 
     x = ca.vertcat(ca.vec(Q), ca.vec(QD), ca.vec(QDD), *([T] if free_time else []))
     big = 1e20

@@ -96,3 +96,44 @@ def test_bad_task_files_name_the_field(tmp_path, text, field, part):
         good.write_text("waypoints: [{t: 0, q: [0]}, {t: pi, q: [pi/2]}]\n")
         assert tr.load(good).t[-1] == pytest.approx(np.pi)
         tr.load(good, n=2)
+
+
+def test_samples_file_round_trip(tmp_path):
+    """save_samples writes dense samples; load reads them back as quintic Hermite segments,
+    which reproduce the sampled quintic exactly between the samples."""
+    traj = tr.jtraj([0.0, 1.0], [1.0, -0.5], np.linspace(0, 2, 41))
+    path = tr.save_samples(traj, tmp_path / "dense.yaml", description="a quintic")
+    again = tr.load(path, n=2)
+    for key in ("t", "q", "qd", "qdd"):
+        np.testing.assert_array_equal(getattr(again, key), getattr(traj, key))
+    t = np.linspace(0, 2, 333)
+    for got, want in zip(again.at(t), traj.at(t)):
+        np.testing.assert_allclose(got, want, atol=1e-12)
+
+
+_ROW = "[[0, 0], [1, 1]]"
+
+
+@pytest.mark.parametrize("text, field, part", [
+    ("samples: [1, 2]", "samples", "mapping of t, q, qd, qdd"),
+    (f"samples: {{t: [0, 1], q: {_ROW}, qd: {_ROW}}}", "samples", "got t, q, qd"),
+    (f"samples: {{t: [0], q: [[0, 0]], qd: [[0, 0]], qdd: [[0, 0]]}}", "samples.t",
+     "at least 2"),
+    (f"samples: {{t: [0, 1, 1], q: {_ROW}, qd: {_ROW}, qdd: {_ROW}}}", "samples.t[2]",
+     "times must increase"),
+    (f"samples: {{t: [0, 1, 2], q: {_ROW}, qd: {_ROW}, qdd: {_ROW}}}", "samples.q",
+     "needs 3 rows"),
+    (f"samples: {{t: [0, 1], q: [[0, 0], [1]], qd: {_ROW}, qdd: {_ROW}}}", "samples.q[1]",
+     "each row has 2 joint values"),
+    (f"samples: {{t: [0, 1], q: {_ROW}, qd: [[0, x], [1, 1]], qdd: {_ROW}}}",
+     "samples.qd[0][1]", "symbol"),
+    (f"samples: {{t: [0, 1], q: {_ROW}, qd: {_ROW}, qdd: {_ROW}}}\nsample_rate: 5", None,
+     "unknown field(s) sample_rate beside samples"),
+])
+def test_bad_samples_name_the_field(tmp_path, text, field, part):
+    path = tmp_path / "dense.yaml"
+    path.write_text(text)
+    with pytest.raises(SpecError) as info:
+        tr.load(path, n=2)
+    assert info.value.source == "dense.yaml" and info.value.field == field
+    assert part in str(info.value)
