@@ -335,7 +335,7 @@ def plan(robot, start=None, goal=None, duration: float | None = 2.0,
          torque_limit=True, energy_smoothing: float = DEFAULT_ENERGY_SMOOTHING,
          max_duration: float | None = None, route: str = "auto", verbose: bool = False,
          max_iter: int = 1000, tol: float = 1e-8,
-         ipopt_options: dict | None = None) -> Plan:
+         ipopt_options: dict | None = None, tau_function=None) -> Plan:
     """Plan an optimal motion by direct collocation and Ipopt (see the module text).
 
     Parameters
@@ -369,6 +369,9 @@ def plan(robot, start=None, goal=None, duration: float | None = 2.0,
     max_iter, tol, ipopt_options
         Ipopt's iteration limit and tolerance (also its constraint tolerance), and any
         other Ipopt options (``{"linear_solver": "ma57"}``).
+    tau_function : casadi.Function, optional
+        ``(q, q̇, q̈) → τ`` to use instead of the generated one (benchmarks/optimal.py
+        solves the same problem on a generic recursive Newton–Euler graph this way).
 
     Returns
     -------
@@ -446,11 +449,14 @@ def plan(robot, start=None, goal=None, duration: float | None = 2.0,
     _too_fast(qd0, vmax, "start_qd")
     _too_fast(qd1, vmax, "goal_qd")
 
-    functions = casadi_functions(spec, route=route)
-    if spec_has_parameters(functions):
-        raise SymdynError(f"{spec.name} has free parameters; substitute them first "
-                          "(RobotSpec.substitute)")
-    tau_fn = functions["tau"]
+    if tau_function is None:
+        functions = casadi_functions(spec, route=route)
+        if spec_has_parameters(functions):
+            raise SymdynError(f"{spec.name} has free parameters; substitute them first "
+                              "(RobotSpec.substitute)")
+        tau_fn = functions["tau"]
+    else:
+        tau_fn = tau_function
     motors = _motor_constants(spec) if objective == "energy" else None
     count = len(knots)
     free_time = objective == "time"
