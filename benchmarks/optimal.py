@@ -76,7 +76,7 @@ def generic_rnea(robot):
             p = p + R @ np.array([float(v) for v in xyz])
             R = R @ _rotation(ca, rpy)
         placements.append((R, p))
-    rotations, omegas, alphas, accels = [], [], [], []
+    rotations = []
     omega, alpha, accel = ca.DM.zeros(3), ca.DM.zeros(3), ca.DM(-gravity)
     forces, moments = [], []
     for i, link in enumerate(robot.links):

@@ -50,7 +50,7 @@ def test_the_notebooks_extra_installs_what_the_notebooks_import():
     extra = _requirement_names(project["optional-dependencies"]["notebooks"])
     assert {"nbclient", "nbformat", "ipykernel"} <= extra      # what runs them
     notebooks = sorted((ROOT / "notebooks").glob("*.ipynb"))
-    assert len(notebooks) == 8
+    assert len(notebooks) == 9
     missing = {}
     for notebook in notebooks:
         needed = {DISTRIBUTIONS.get(name, name).lower() for name in _imports(notebook)

@@ -31,7 +31,8 @@ ROOT = Path(__file__).resolve().parents[2]
 NOTEBOOK_DIR = ROOT / "notebooks"
 NOTEBOOKS = ("01_two_link_three_ways", "02_puma560", "03_formulations_compared",
              "04_puma560_simulation", "05_irb140_model_fidelity",
-             "06_identification", "07_regressor_and_base_parameters", "08_control")
+             "06_identification", "07_regressor_and_base_parameters", "08_control",
+             "09_optimal_motions")
 #: The oracles a notebook compares with (its test is marked ``oracle`` and needs them).
 NOTEBOOK_ORACLES = {"04_puma560_simulation": ("roboticstoolbox",)}
 #: Longest a single cell may run (the slowest cells, notebook 03's derivations and emissions

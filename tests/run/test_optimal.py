@@ -235,3 +235,16 @@ def test_saved_plan_is_read_back(effort_plans, tmp_path):
     t = np.linspace(0, 2, 777)
     for got, want in zip(again.at(t), result.at(t)):     # the cubic reproduced exactly
         np.testing.assert_allclose(got, want, atol=1e-9)
+
+
+def test_simulating_the_planned_torque_follows_the_plan():
+    """Open loop: forward dynamics under the planned (linear) torque profile stays on the
+    plan, closer as the intervals shrink (second order: 20 → 80 intervals, 16× less)."""
+    errors = []
+    for intervals in (20, 80):
+        result = plan("twolink", [0, 0], [1, -1], duration=1.0, intervals=intervals,
+                      route="newton_euler")
+        sim = symdyn.simulate("twolink", 1.0, [0, 0], torque=(result.t, result.tau),
+                              route="newton_euler", t_eval=result.t)
+        errors.append(np.abs(sim.q - result.q).max())
+    assert errors[1] < 0.01 and errors[1] < errors[0] / 8
