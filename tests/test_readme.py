@@ -47,7 +47,7 @@ def _new_entries(before: str | None, after: str | None) -> set[str]:
 
 def test_readme_has_the_blocks_it_had():
     blocks = python_blocks(README.read_text(encoding="utf-8"))
-    assert len(blocks) == 7
+    assert len(blocks) == 8
     assert "symdyn.derive" in blocks[0] and "steiglitz_mcbride" in blocks[-1]
 
 
