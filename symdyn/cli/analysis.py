@@ -96,9 +96,13 @@ def register(main, user_errors, robot_help: str) -> None:
                   help=ROUTE_HELP)
     @click.option("--json", "json_file", default=None, metavar="FILE",
                   help="Write t, q, qd (and tau, status) as JSON to FILE ('-': stdout).")
+    @click.option("--torque-from", "torque_file", default=None, metavar="TRAJ.yaml",
+                  help="Apply the inverse-dynamics torque along this trajectory file (a "
+                  "planned motion of 'symdyn plan --out', or a task) as a piecewise-linear "
+                  "torque profile, starting from its first q and qd unless --q0/--qd0.")
     @click.pass_obj
     def simulate(state, robot, duration, q0, qd0, method, rtol, atol, friction,
-                 friction_velocity, no_limits, samples, route, json_file):
+                 friction_velocity, no_limits, samples, route, json_file, torque_file):
         """Simulate ROBOT from rest (or --q0/--qd0) with zero torque for --duration s.
 
         Uses the generated forward dynamics in a compiled Dormand-Prince
@@ -111,6 +115,7 @@ def register(main, user_errors, robot_help: str) -> None:
         \b
         Example:
           symdyn simulate puma560 --duration 1 --friction off --json fall.json
+          symdyn simulate panda --duration 2 --torque-from plan.yaml --json -
         """
         import numpy as np
 
@@ -120,10 +125,18 @@ def register(main, user_errors, robot_help: str) -> None:
             spec = load_robot(robot)
             start = _floats(q0, "--q0", spec.n) or [0.0] * spec.n
             rates = _floats(qd0, "--qd0", spec.n)
+            torque = None
+            if torque_file:
+                from symdyn.run.analysis import analyse
+                from symdyn.run.trajectory import load
+                profile = load(torque_file, n=spec.n)
+                torque = (profile.t, analyse(spec, profile, route=route).tau)
+                start = _floats(q0, "--q0", spec.n) or profile.q[0]
+                rates = _floats(qd0, "--qd0", spec.n) or profile.qd[0]
             t_eval = np.linspace(0, duration, samples) if samples > 1 else None
             state.progress(f"simulating {spec.name} for {duration:g} s")
-            sim = run(spec, duration, start, rates, method=method, rtol=rtol, atol=atol,
-                      t_eval=t_eval, limits=not no_limits,
+            sim = run(spec, duration, start, rates, torque=torque, method=method, rtol=rtol,
+                      atol=atol, t_eval=t_eval, limits=not no_limits,
                       friction={"model": True, "off": False}.get(friction, friction),
                       friction_velocity=friction_velocity, route=route,
                       progress=state.progress)

@@ -60,3 +60,15 @@ def test_too_short_a_duration_exits_1(run):
     assert out.returncode == 1
     assert "no feasible motion found: Ipopt" in out.stderr
     assert "Traceback" not in out.stderr
+
+
+def test_simulate_plays_a_planned_file_as_a_torque_profile(run, tmp_path):
+    out = tmp_path / "plan.yaml"
+    planned = run("plan", "twolink", "--from", "0,0", "--to", "1,-1", "--duration", "1",
+                  "--intervals", "80", "--route", "newton_euler", "--out", str(out), "--quiet")
+    assert planned.returncode == 0, planned.stderr
+    sim = run("simulate", "twolink", "--duration", "1", "--torque-from", str(out),
+              "--route", "newton_euler", "--no-limits", "--json", "-")
+    assert sim.returncode == 0, sim.stderr
+    end = json.loads(sim.stdout)["q"][-1]
+    assert end == pytest.approx([1, -1], abs=0.01)          # open loop, ends near the goal
