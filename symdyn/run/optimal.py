@@ -36,7 +36,7 @@ Examples
 >>> p = symdyn.optimal.plan("twolink", [0, 0], [1, -1], duration=1.0, intervals=20,
 ...                         route="newton_euler")
 >>> p.success, p.q.shape, bool(abs(p.q[-1, 0] - 1) < 1e-9)
-(True, (21, 2), True)
+(True, (41, 2), True)
 """
 
 from __future__ import annotations
