@@ -92,7 +92,7 @@ def plan_command(user_errors) -> click.Command:
                   help="Pass through the waypoints of this task at its times.")
     @click.option("--out", default=None, metavar="TRAJ.yaml",
                   help="Write the motion as a trajectory file of dense samples "
-                  "(read by analyse, compare, simulate --trajectory).")
+                  "(read by analyse, compare, simulate --torque-from).")
     @click.option("--json", "as_json", is_flag=True, help="Print the result as JSON.")
     @click.option("--plots", default=None, metavar="DIR",
                   help="Save plots of angles, velocities and torques (PNG and SVG) here.")
