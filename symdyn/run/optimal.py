@@ -85,7 +85,7 @@ class Plan(Trajectory):
     objective_name : str
         ``"effort"``, ``"energy"`` (``"electrical energy"`` with motors) or ``"time"``.
     objective : float
-        Its value: J·s·(N m)² / J / s (effort ∫‖τ‖²dt in N²m²s, energy in J, time in s).
+        Its value as Ipopt minimised it: effort ∫‖τ‖²dt in N²·m²·s, energy in J, time in s.
     status : str
         Ipopt's return status (``"Solve_Succeeded"``, ``"Infeasible_Problem_Detected"``, …).
     success : bool

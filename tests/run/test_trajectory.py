@@ -117,7 +117,7 @@ _ROW = "[[0, 0], [1, 1]]"
 @pytest.mark.parametrize("text, field, part", [
     ("samples: [1, 2]", "samples", "mapping of t, q, qd, qdd"),
     (f"samples: {{t: [0, 1], q: {_ROW}, qd: {_ROW}}}", "samples", "got t, q, qd"),
-    (f"samples: {{t: [0], q: [[0, 0]], qd: [[0, 0]], qdd: [[0, 0]]}}", "samples.t",
+    ("samples: {t: [0], q: [[0, 0]], qd: [[0, 0]], qdd: [[0, 0]]}", "samples.t",
      "at least 2"),
     (f"samples: {{t: [0, 1, 1], q: {_ROW}, qd: {_ROW}, qdd: {_ROW}}}", "samples.t[2]",
      "times must increase"),
