@@ -13,6 +13,7 @@ import sys
 
 import click
 
+from symdyn.cli.common import joint_values
 from symdyn.codegen.buildcache import ROUTES
 from symdyn.errors import SymdynError
 from symdyn.run.friction import DEFAULT_VELOCITY_SCALE
@@ -24,20 +25,6 @@ ROUTE_HELP = ("Which generated code to run: auto = the full build of 'symdyn gen
               "if not cached: the three derivations and the route search, tens of seconds "
               "on a 7-joint arm); quick = the customised recursions only (seconds); or one "
               "formulation's own code.")
-
-
-def _floats(text: str | None, what: str, n: int):
-    if text is None:
-        return None
-    try:
-        values = [float(v) for v in text.split(",")]
-    except ValueError:
-        raise click.BadParameter(f"{text!r} is not a comma-separated list of numbers",
-                                 param_hint=what)
-    if len(values) != n:
-        raise click.BadParameter(f"needs {n} values (one per joint), got {len(values)}",
-                                 param_hint=what)
-    return values
 
 
 def _dump(data, target: str | None) -> None:
@@ -123,16 +110,16 @@ def register(main, user_errors, robot_help: str) -> None:
         from symdyn.run.simulation import simulate as run
         with user_errors(state):
             spec = load_robot(robot)
-            start = _floats(q0, "--q0", spec.n) or [0.0] * spec.n
-            rates = _floats(qd0, "--qd0", spec.n)
+            start = joint_values(q0, "--q0", spec.n) or [0.0] * spec.n
+            rates = joint_values(qd0, "--qd0", spec.n)
             torque = None
             if torque_file:
                 from symdyn.run.analysis import analyse
                 from symdyn.run.trajectory import load
                 profile = load(torque_file, n=spec.n)
                 torque = (profile.t, analyse(spec, profile, route=route).tau)
-                start = _floats(q0, "--q0", spec.n) or profile.q[0]
-                rates = _floats(qd0, "--qd0", spec.n) or profile.qd[0]
+                start = joint_values(q0, "--q0", spec.n) or profile.q[0]
+                rates = joint_values(qd0, "--qd0", spec.n) or profile.qd[0]
             t_eval = np.linspace(0, duration, samples) if samples > 1 else None
             state.progress(f"simulating {spec.name} for {duration:g} s")
             sim = run(spec, duration, start, rates, torque=torque, method=method, rtol=rtol,

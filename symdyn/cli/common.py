@@ -19,9 +19,29 @@ from symdyn.errors import SpecError, SpecWarning, SymdynError
 from symdyn.robot.validation import NOTE_SEPARATOR
 
 __all__ = ["EXIT_OK", "EXIT_CHECK_FAILED", "EXIT_BAD_INPUT", "EXIT_INTERRUPTED",
-           "CommandState", "user_errors", "Group", "ROBOT_HELP", "QUIET_HELP", "DEBUG_HELP"]
+           "CommandState", "user_errors", "Group", "ROBOT_HELP", "QUIET_HELP", "DEBUG_HELP",
+           "joint_values"]
 
 EXIT_OK, EXIT_CHECK_FAILED, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
+
+
+def joint_values(text: str | None, what: str, n: int) -> list[float] | None:
+    """A comma-separated option value of one number per joint (``--q0 0,0.5,...``).
+
+    ``None`` stays ``None``; anything else that is not *n* numbers is a
+    :class:`click.BadParameter` naming the option *what*.
+    """
+    if text is None:
+        return None
+    try:
+        values = [float(v) for v in text.split(",")]
+    except ValueError:
+        raise click.BadParameter(f"{text!r} is not a comma-separated list of numbers",
+                                 param_hint=what) from None
+    if len(values) != n:
+        raise click.BadParameter(f"needs {n} values (one per joint), got {len(values)}",
+                                 param_hint=what)
+    return values
 
 
 class CommandState:

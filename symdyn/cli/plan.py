@@ -12,26 +12,12 @@ from pathlib import Path
 
 import click
 
-from symdyn.cli.common import EXIT_CHECK_FAILED
+from symdyn.cli.common import EXIT_CHECK_FAILED, joint_values
 from symdyn.codegen.buildcache import ROUTES
 from symdyn.errors import PlanningError, SymdynError
 from symdyn.run.optimal import OBJECTIVES
 
 __all__ = ["plan_command", "plot_plan"]
-
-
-def _floats(text: str | None, what: str, n: int):
-    if text is None:
-        return None
-    try:
-        values = [float(v) for v in text.split(",")]
-    except ValueError:
-        raise click.BadParameter(f"{text!r} is not a comma-separated list of numbers",
-                                 param_hint=what) from None
-    if len(values) != n:
-        raise click.BadParameter(f"needs {n} values (one per joint), got {len(values)}",
-                                 param_hint=what)
-    return values
 
 
 def plot_plan(result, folder, formats=("png", "svg")) -> list[Path]:
@@ -121,7 +107,7 @@ def plan_command(user_errors) -> click.Command:
             spec = load_robot(robot)
             if waypoints is None and (start is None or goal is None):
                 raise click.UsageError("give --from and --to, or --waypoints")
-            q0, q1 = _floats(start, "--from", spec.n), _floats(goal, "--to", spec.n)
+            q0, q1 = joint_values(start, "--from", spec.n), joint_values(goal, "--to", spec.n)
             if duration is None and objective != "time" and waypoints is None:
                 duration = 2.0
             if duration is not None and not duration > 0:

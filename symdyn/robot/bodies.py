@@ -21,37 +21,22 @@ Examples
 >>> arm = replace(load_robot("twolink"), tool=(((1, 0, 0), (0, 0, 0)),),
 ...               payload=PayloadSpec(mp, (0, 0, 0), (0, 0, 0, 0, 0, 0)))
 >>> [body.mass for body in link_bodies(arm)[-1]]
-[m2, mp]
+[1, mp]
 >>> about_origin(link_bodies(arm)[-1])[0]
-m2 + mp
+mp + 1
 """
 
 from __future__ import annotations
-
-from dataclasses import dataclass
 
 import sympy as sp
 
 from symdyn.robot.kinematics import tool_transform
 from symdyn.robot.mass_properties import inertia_entries, inertia_matrix, rotated
+from symdyn.robot.spec import BodySpec as Body
 from symdyn.robot.spec import RobotSpec
 from symdyn.robot.urdf_numbers import plain_numbers
 
 __all__ = ["Body", "link_bodies", "payload_body", "about_origin"]
-
-
-@dataclass(frozen=True)
-class Body:
-    """A rigid body fixed in a link frame: mass, centre of mass and inertia about it."""
-
-    mass: sp.Expr
-    com: tuple[sp.Expr, sp.Expr, sp.Expr]
-    inertia: tuple[sp.Expr, ...]
-
-    @property
-    def inertia_matrix(self) -> sp.Matrix:
-        """The 3×3 inertia tensor about the centre of mass, in link-frame axes."""
-        return inertia_matrix(self.inertia)
 
 
 def payload_body(robot: RobotSpec) -> Body | None:

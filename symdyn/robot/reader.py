@@ -80,7 +80,7 @@ def parse_payload(ctx: SpecContext, raw: Any, strict: bool) -> PayloadSpec:
     --------
     >>> ctx = SpecContext("arm.yaml")
     >>> parse_payload(ctx, {"mass": "0.5", "com": [0, 0, "0.05"],
-    ...                     "inertia": [1e-3, 1e-3, 1e-3, 0, 0, 0]}, False).mass
+    ...                     "inertia": ["1e-3", "1e-3", "1e-3", 0, 0, 0]}, False).mass
     1/2
     >>> parse_payload(ctx, {"mass": -1, "com": [0, 0, 0], "inertia": [0, 0, 0, 0, 0, 0]}, False)
     Traceback (most recent call last):

@@ -67,7 +67,7 @@ from symdyn.robot.mass_properties import inertia_matrix
 from symdyn.robot.validation import SpecContext, check_link, check_payload, resolve_inertia
 from symdyn.robot.values import describe, exact_value
 
-__all__ = ['RobotSpec', 'LinkSpec', 'MotorSpec', 'FrictionSpec', 'ActuatorSpec', 'PayloadSpec']
+__all__ = ['RobotSpec', 'LinkSpec', 'MotorSpec', 'FrictionSpec', 'ActuatorSpec', 'BodySpec', 'PayloadSpec']
 
 
 @dataclass(frozen=True)
@@ -105,12 +105,9 @@ class ActuatorSpec:
 
 
 @dataclass(frozen=True)
-class PayloadSpec:
-    """A rigid body fixed to the tool frame (the spec's ``payload``).
-
-    ``com`` is in tool-frame coordinates and ``inertia`` (``[Ixx, Iyy, Izz, Ixy, Iyz,
-    Ixz]``) about the centre of mass in tool-frame axes.
-    """
+class BodySpec:
+    """A rigid body: mass, centre of mass and inertia about it (``[Ixx, Iyy, Izz, Ixy,
+    Iyz, Ixz]``), in the axes of the frame that holds it."""
 
     mass: sp.Expr
     com: tuple[sp.Expr, sp.Expr, sp.Expr]
@@ -118,13 +115,22 @@ class PayloadSpec:
 
     @property
     def inertia_matrix(self) -> sp.Matrix:
-        """The 3×3 inertia tensor about the centre of mass, in tool-frame axes."""
+        """The 3×3 inertia tensor about the centre of mass."""
         return inertia_matrix(self.inertia)
 
-    def mapped(self, sub) -> "PayloadSpec":
-        """The payload with *sub* applied to every value."""
-        return PayloadSpec(sub(self.mass), tuple(map(sub, self.com)),
-                           tuple(map(sub, self.inertia)))
+    def mapped(self, sub):
+        """The body with *sub* applied to every value."""
+        return type(self)(sub(self.mass), tuple(map(sub, self.com)),
+                          tuple(map(sub, self.inertia)))
+
+
+@dataclass(frozen=True)
+class PayloadSpec(BodySpec):
+    """A rigid body fixed to the tool frame (the spec's ``payload``).
+
+    ``com`` is in tool-frame coordinates and ``inertia`` about the centre of mass in
+    tool-frame axes.
+    """
 
 
 @dataclass(frozen=True)
