@@ -20,10 +20,11 @@ irb140_simplified):
 * every bundled robot, from the committed ``generated/`` code: C (strict flags, ctypes),
   numpy and CasADi;
 * random arms of 1–7 joints in both DH conventions (revolute and prismatic joints, motors,
-  viscous and Coulomb friction, a random tool frame, ``oracle.random_arms``), the two
-  functions generated here by the quick build's construction
-  (:func:`symdyn.codegen.emission.derivative_functions`) for C, numpy, CasADi and JAX.
-  No payload: symdyn has no payload parameters yet.
+  viscous and Coulomb friction, a random tool frame and a payload at it whose ten values
+  are declared parameters, ``oracle.random_arms``; Pinocchio carries the payload as one
+  more body at the tool frame), the two functions generated here by the quick build's
+  construction (:func:`symdyn.codegen.emission.derivative_functions`) for C, numpy,
+  CasADi and JAX, called with the payload's values in ``params``.
 """
 
 from __future__ import annotations
