@@ -37,6 +37,7 @@ Examples
 from __future__ import annotations
 
 import math
+from functools import lru_cache
 from typing import Mapping
 
 import sympy as sp
@@ -70,7 +71,7 @@ def float_literal(value) -> str:
     if isinstance(value, sp.Rational):
         number = int(value.p) / int(value.q)          # correctly rounded
     elif isinstance(value, sp.Basic):
-        number = float(sp.N(value, 30))
+        number = _constant_value(value)
     else:
         number = float(value)
     if not math.isfinite(number):
@@ -83,6 +84,61 @@ def float_literal(value) -> str:
     if float(text) != number:                  # paranoia: never print an inexact literal
         raise CodegenError(f"cannot print {number!r} exactly")
     return text
+
+
+
+# The parts of a printed sum or product that do not depend on the target or on the
+# names of the symbols, memoised: a function's statements are printed once per target
+# and the same constant subtrees (products of the sines and cosines of a URDF's
+# decimal rotations, each evaluated to 30 digits) recur thousands of times. Each is a
+# pure function of the expression, so the text printed is the same with or without
+# the memo; only the time changes.
+_MEMO_SIZE = 1 << 16
+
+
+@lru_cache(maxsize=_MEMO_SIZE)
+def _constant_value(value: sp.Basic) -> float:
+    """The double of a constant expression, by way of 30 significant digits."""
+    return float(sp.N(value, 30))
+
+
+@lru_cache(maxsize=_MEMO_SIZE)
+def _sum_parts(expr: sp.Add) -> tuple[tuple[sp.Expr, ...], sp.Expr]:
+    """The terms of *expr* with symbols, in printing order, and its number terms summed.
+
+    sympy's order, but led by a positive term where there is one: ``b - a``
+    rather than ``-a + b`` (in numpy a leading minus is one more array pass).
+    """
+    terms, constant = [], sp.S.Zero
+    for term in expr.args:
+        if term.free_symbols:
+            terms.append(term)
+        else:
+            constant += term                      # all number terms fold into one
+    if len(terms) > 1:
+        ordered = sp.Add(*terms, evaluate=False).as_ordered_terms()
+        lead = next((k for k, t in enumerate(ordered) if not t.could_extract_minus_sign()), 0)
+        terms = [ordered[lead]] + ordered[:lead] + ordered[lead + 1:]
+    return tuple(terms), constant
+
+
+@lru_cache(maxsize=_MEMO_SIZE)
+def _product_parts(expr: sp.Mul) -> tuple[str, sp.Expr, tuple[sp.Expr, ...],
+                                          tuple[sp.Expr, ...]]:
+    """The sign, the positive constant factor, the numerator and the denominator of *expr*."""
+    constant = sp.S.One
+    numerator, denominator = [], []
+    for factor in expr.args:
+        if not factor.free_symbols:
+            constant *= factor                    # one literal for all constants
+        elif factor.is_Pow and factor.exp.is_Number and factor.exp.is_negative:
+            denominator.append(sp.Pow(factor.base, -factor.exp))
+        else:
+            numerator.append(factor)
+    sign = ""
+    if constant.is_negative or (constant.is_number and sp.N(constant) < 0):
+        sign, constant = "-", -constant
+    return sign, constant, tuple(numerator), tuple(denominator)
 
 
 #: Names a C temporary must not take (keywords, math.h, the generated functions' arguments).
@@ -179,19 +235,9 @@ class ProgramPrinting:
         return self.parenthesize(expr, _MUL)
 
     def _print_Add(self, expr):
-        terms, constant = [], sp.S.Zero
-        for term in expr.args:
-            if term.free_symbols:
-                terms.append(term)
-            else:
-                constant += term                      # all number terms fold into one
+        terms, constant = _sum_parts(expr)
         if len(terms) > 1:
-            # sympy's order, but led by a positive term where there is one: ``b - a``
-            # rather than ``-a + b`` (in numpy a leading minus is one more array pass)
-            ordered = sp.Add(*terms, evaluate=False).as_ordered_terms()
-            lead = next((k for k, t in enumerate(ordered) if not t.could_extract_minus_sign()), 0)
-            ordered = [ordered[lead]] + ordered[:lead] + ordered[lead + 1:]
-            text = super()._print_Add(sp.Add(*ordered, evaluate=False), order="none")
+            text = super()._print_Add(sp.Add(*terms, evaluate=False), order="none")
         else:
             text = self._print(terms[0])
         if constant != 0:
@@ -200,18 +246,7 @@ class ProgramPrinting:
         return text
 
     def _print_Mul(self, expr):
-        constant = sp.S.One
-        numerator, denominator = [], []
-        for factor in expr.args:
-            if not factor.free_symbols:
-                constant *= factor                    # one literal for all constants
-            elif factor.is_Pow and factor.exp.is_Number and factor.exp.is_negative:
-                denominator.append(sp.Pow(factor.base, -factor.exp))
-            else:
-                numerator.append(factor)
-        sign = ""
-        if constant.is_negative or (constant.is_number and sp.N(constant) < 0):
-            sign, constant = "-", -constant
+        sign, constant, numerator, denominator = _product_parts(expr)
         parts = [] if constant == 1 else [self._constant(constant)]
         parts += [self._factor(f) for f in numerator]
         text = "*".join(parts) if parts else self._constant(1)
