@@ -428,15 +428,6 @@ def method_emission(dyn: Dynamics, program: Program | None = None, *,
                     {dyn.method: dyn})
 
 
-def _recursion_tasks(spec: RobotSpec, outputs: tuple, polish: bool = True) -> dict:
-    """The robot-only routes as two tasks for :func:`symdyn.parallel.run_tasks`: C's
-    recursion (the longest) and the other outputs'."""
-    from symdyn.optimize.routes import recursion_routes
-    rest = tuple(o for o in outputs if o != "C")
-    return {"recursions:C": lambda: recursion_routes(spec, outputs=("C",), polish=polish),
-            "recursions": lambda: recursion_routes(spec, outputs=rest, polish=polish)}
-
-
 def _assembled(system: Dynamics | RobotSpec, best: Mapping, forward_dynamics: bool = True):
     """One Program of the routes *best* (output -> Route), forward dynamics appended,
     and the route and method of every function."""
@@ -474,7 +465,7 @@ def quick_emission(robot, *, derivatives: bool = False,
     >>> emission.routes["C"], emission.routes["M"], emission.dyn is None
     ('newton_euler_coriolis', 'newton_euler_crba', True)
     """
-    from symdyn.optimize.routes import OUTPUTS, cheapest_route
+    from symdyn.optimize.routes import OUTPUTS, built_routes, cheapest_route, recursion_tasks
     from symdyn.parallel import available_jobs, run_tasks
     from symdyn.robot.loader import load_robot
 
@@ -484,8 +475,7 @@ def quick_emission(robot, *, derivatives: bool = False,
     say(f"building the recursive programs of {spec.name} (quick build"
         f"{f', {jobs} processes' if jobs > 1 else ''})")
     emitted = OUTPUTS + KINEMATIC_FUNCTIONS
-    done = run_tasks(_recursion_tasks(spec, emitted, polish=False), jobs)
-    found = {**done["recursions"], **done["recursions:C"]}
+    found = built_routes(run_tasks(recursion_tasks(spec, emitted, polish=False), jobs))
     candidates = {output: found[output] for output in emitted}
     best = {output: cheapest_route(candidates[output]) for output in emitted}
     program, routes, methods = _assembled(spec, best)
@@ -545,7 +535,8 @@ def cheapest_emission(robot, models: Mapping[str, Dynamics] | None = None, *,
     """
     from symdyn.methods import derive
     from symdyn.optimize.route_builders import tau_derivatives_route
-    from symdyn.optimize.routes import OUTPUTS, cheapest_route, route_candidates
+    from symdyn.optimize.routes import (OUTPUTS, built_routes, cheapest_route, recursion_tasks,
+                                        route_candidates)
     from symdyn.parallel import available_jobs, run_tasks
     from symdyn.robot.loader import load_robot
 
@@ -556,31 +547,34 @@ def cheapest_emission(robot, models: Mapping[str, Dynamics] | None = None, *,
     processes = f" ({jobs} processes)" if jobs > 1 else ""
     emitted = OUTPUTS + KINEMATIC_FUNCTIONS
     # The recursions need no derivation: they are built while the robot is derived.
-    # Longest first: the Coriolis recursion, the other recursions, Kane, Lagrange, NE.
-    tasks = _recursion_tasks(spec, emitted)
-    for method in ("kane", "lagrange", "newton_euler"):
-        if method not in models:
-            tasks[method] = lambda method=method: derive(spec, method)
+    # Longest first (the workers take them in this order): the recursions of C, M and
+    # tau, Kane, Lagrange, the kinematic recursions, Newton-Euler.
+    tasks = {**recursion_tasks(spec, emitted), **{m: lambda m=m: derive(spec, m) for m in
+                                                   ("kane", "lagrange", "newton_euler")
+                                                   if m not in models}}
+    tasks = {k: tasks[k] for k in ("recursions:C", "recursions:M", "recursions", "kane",
+                                   "lagrange", "recursions:kinematics", "newton_euler")
+             if k in tasks}
     derived = [m for m in ("lagrange", "newton_euler", "kane") if m in tasks]
     say(f"deriving {spec.name} by {', '.join(derived) or 'no method'} and building the "
         f"recursive routes{processes}")
     done = run_tasks(tasks, jobs)
     models.update({method: done[method] for method in derived})
-    built = {**done["recursions"], **done["recursions:C"]}
+    built = built_routes(done)
     say(f"choosing the cheapest routes of M, C, G, F, tau and differentiating tau{processes}")
 
     def tau_group():
         # tau's derivatives follow tau's route: differentiated here, where it is chosen
-        part = route_candidates(spec, models, outputs=("tau", "G", "F"), built=built)
+        part = route_candidates(spec, models, outputs=("tau",), built=built)
         return part, tau_derivatives_route(cheapest_route(part["tau"]).program)
 
     # M and C in one task: C's closed form expands M as M's does (each within its own
-    # budget), so the two are best kept in one process.
-    parts = run_tasks({"M C": lambda: route_candidates(spec, models, outputs=("M", "C"),
-                                                       built=built),
-                       "tau G F": tau_group}, jobs)
-    derivatives = parts["tau G F"][1]
-    found = {**parts["M C"], **parts["tau G F"][0]}
+    # budget), so the two are best kept in one process; G and F beside them, as tau's
+    # derivatives are about as long as M's and C's routes.
+    parts = run_tasks({"M C G F": lambda: route_candidates(
+        spec, models, outputs=("M", "C", "G", "F"), built=built), "tau": tau_group}, jobs)
+    derivatives = parts["tau"][1]
+    found = {**parts["M C G F"], **parts["tau"][0]}
     # the kinematic functions have only their recursions (no derivation gives them)
     found.update({output: built[output] for output in KINEMATIC_FUNCTIONS})
     candidates = {output: found[output] for output in emitted}

@@ -135,7 +135,8 @@ def _finished(program: Program, robot: RobotSpec, angle_sums: str, polish: bool)
 
 
 def kinematics_route(robot: RobotSpec, output: str, *, polish: bool = True,
-                     angle_sums: str = ANGLE_SUMS) -> Program:
+                     angle_sums: str = ANGLE_SUMS, recursion: Program | None = None
+                     ) -> Program:
     """A kinematic function (``fk``, ``jacobian``, ``jacobian_dot_qd``) by the customised
     recursion of :mod:`symdyn.methods.kinematics_program`, CSE'd across its assignments
     (the route ``kinematics_program``) and, with *polish*, first rewritten through the
@@ -143,6 +144,8 @@ def kinematics_route(robot: RobotSpec, output: str, *, polish: bool = True,
     ``kinematics_program_polished``). Polishing finds the angle sums of parallel axes (the
     Puma 560's fk: 53 multiplications and 26 additions against 61 and 31) and may gain
     nothing elsewhere (the Panda's fk: 80 and 44 both ways); the cost model chooses.
+    *recursion*, if given, is ``kinematics_program(robot, [output])`` already built
+    (the two routes of an output start from the same one).
 
     Examples
     --------
@@ -152,7 +155,9 @@ def kinematics_route(robot: RobotSpec, output: str, *, polish: bool = True,
     0
     """
     from symdyn.methods.kinematics_program import kinematics_program
-    return _finished(kinematics_program(robot, [output]), robot, angle_sums, polish)
+    if recursion is None:
+        recursion = kinematics_program(robot, [output])
+    return _finished(recursion, robot, angle_sums, polish)
 
 
 def tau_derivatives_route(tau: Program) -> Program:

@@ -78,7 +78,8 @@ from symdyn.program.nodes import ProgramError
 from symdyn.robot.loader import load_robot
 from symdyn.robot.spec import RobotSpec
 
-__all__ = ['Route', 'OUTPUTS', 'KINEMATIC_OUTPUTS', 'recursion_routes', 'emission_program', 'route_programs', 'route_candidates', 'cheapest_route']
+__all__ = ['Route', 'OUTPUTS', 'KINEMATIC_OUTPUTS', 'recursion_routes', 'recursion_tasks',
+           'built_routes', 'emission_program', 'route_programs', 'route_candidates', 'cheapest_route']
 
 
 #: The functions an emission Program computes, in order.
@@ -141,13 +142,15 @@ def recursion_routes(robot: RobotSpec | str, *, outputs: Iterable[str] = OUTPUTS
                                       lambda: coriolis_recursion_program(
                                           robot, angle_sums=angle_sums, polish=polish)))
         if output in KINEMATIC_OUTPUTS:
+            # both routes start from the same recursion, built once (by the first)
+            recursion: list[Program] = []
             for polished, name in ((False, "kinematics_program"),
                                    (True, "kinematics_program_polished")):
                 if polished and not polish:
                     continue
                 routes.append(timed_route(output, name, lambda polished=polished:
-                                          kinematics_route(robot, output, polish=polished,
-                                                           angle_sums=angle_sums)))
+                                          _kinematics_route(robot, output, polished,
+                                                            angle_sums, recursion)))
         if output == "M" and passes:
             routes.append(timed_route(output, "newton_euler_passes",
                                  lambda: mass_matrix_passes(robot, angle_sums)))
@@ -157,6 +160,44 @@ def recursion_routes(robot: RobotSpec | str, *, outputs: Iterable[str] = OUTPUTS
                 inputs, {"F": friction}, backend="sympy")))
         result[output] = routes
     return result
+
+
+def recursion_tasks(robot: RobotSpec, outputs: Iterable[str], polish: bool = True) -> dict:
+    """:func:`recursion_routes` of *outputs* split into tasks of no arguments, longest first.
+
+    C's recursion, M's, those of tau, G and F, the kinematic functions' (for
+    :func:`symdyn.parallel.run_tasks`, beside the derivations); :func:`built_routes`
+    joins their results.
+
+    Examples
+    --------
+    >>> tasks = recursion_tasks("twolink", ("M", "G", "fk"))
+    >>> list(tasks), sorted(built_routes({k: task() for k, task in tasks.items()}))
+    (['recursions:M', 'recursions', 'recursions:kinematics'], ['G', 'M', 'fk'])
+    """
+    outputs = tuple(outputs)
+    groups = {"recursions:C": ("C",), "recursions:M": ("M",),
+              "recursions": tuple(o for o in outputs if o not in ("C", "M", *KINEMATIC_OUTPUTS)),
+              "recursions:kinematics": tuple(o for o in outputs if o in KINEMATIC_OUTPUTS)}
+    return {key: lambda part=part: recursion_routes(robot, outputs=part, polish=polish)
+            for key, part in groups.items() if set(part) & set(outputs)}
+
+
+def built_routes(done: Mapping[str, dict]) -> dict[str, list[Route]]:
+    """The routes per output from the results of :func:`recursion_tasks` (other keys of
+    *done*, the derivations run beside them, are left out)."""
+    return {output: routes for key, result in done.items() if key.startswith("recursions")
+            for output, routes in result.items()}
+
+
+def _kinematics_route(robot: RobotSpec, output: str, polish: bool, angle_sums: str,
+                      recursion: list) -> Program:
+    """:func:`kinematics_route`, keeping in *recursion* (a list) the recursion it builds."""
+    from symdyn.methods.kinematics_program import kinematics_program
+    if not recursion:
+        recursion.append(kinematics_program(robot, [output]))
+    return kinematics_route(robot, output, polish=polish, angle_sums=angle_sums,
+                            recursion=recursion[0])
 
 
 def route_candidates(robot: RobotSpec | str, dynamics=None, *,
