@@ -47,12 +47,13 @@ from symdyn.codegen.targets import (
     SIGNATURES,
     TARGETS,
     prepare_functions,
-    render_targets,
+    render_target,
     target_files,
 )
 from symdyn.dynamics.result import Dynamics
 from symdyn.errors import CodegenError, SpecWarning
 from symdyn.files import replace_directory, stage_files
+from symdyn.parallel import run_tasks
 from symdyn.program.form import Program
 from symdyn.robot.expressions import IDENTIFIER
 from symdyn.robot.fields import ROBOT_NAME
@@ -293,10 +294,18 @@ def write_emission(emission: Emission, target: str = "all", out: str | Path | No
     dyn = emission.dyn
     _check_names(dyn)
     functions = prepare_functions(emission)
-    files: dict[str, str] = {}
     say(f"printing {', '.join(targets)} code")
-    files.update(render_targets(targets, dyn.robot, functions, dyn.params))
-    report = report_data(emission, files)
+    # The report (its raw counts of every derivation take seconds on 6-joint arms) is
+    # made beside the printing, on another core where there is one (symdyn.parallel),
+    # from the file names the targets write; the texts do not depend on where.
+    names = [f for t in targets for f in target_files(t, dyn.robot.name)]
+    done = run_tasks({"report": lambda: report_data(emission, names),
+                      **{t: lambda t=t: render_target(t, dyn.robot, functions, dyn.params)
+                         for t in targets}})
+    report = done.pop("report")
+    files = {name: text for t in targets for name, text in done[t].items()}
+    if sorted(files) != sorted(names):
+        raise CodegenError(f"the targets wrote {sorted(files)}, not {sorted(names)}")
     files["report.json"] = json.dumps(report, indent=2, ensure_ascii=False) + "\n"
     files["report.md"] = _report_md(emission, report)
     destination = Path(out) if out is not None else Path("generated") / dyn.robot.name
