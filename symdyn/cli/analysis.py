@@ -13,6 +13,7 @@ import sys
 
 import click
 
+from symdyn.cli.common import joint_values
 from symdyn.codegen.buildcache import ROUTES
 from symdyn.errors import SymdynError
 from symdyn.run.friction import DEFAULT_VELOCITY_SCALE
@@ -24,20 +25,6 @@ ROUTE_HELP = ("Which generated code to run: auto = the full build of 'symdyn gen
               "if not cached: the three derivations and the route search, tens of seconds "
               "on a 7-joint arm); quick = the customised recursions only (seconds); or one "
               "formulation's own code.")
-
-
-def _floats(text: str | None, what: str, n: int):
-    if text is None:
-        return None
-    try:
-        values = [float(v) for v in text.split(",")]
-    except ValueError:
-        raise click.BadParameter(f"{text!r} is not a comma-separated list of numbers",
-                                 param_hint=what)
-    if len(values) != n:
-        raise click.BadParameter(f"needs {n} values (one per joint), got {len(values)}",
-                                 param_hint=what)
-    return values
 
 
 def _dump(data, target: str | None) -> None:
@@ -96,9 +83,13 @@ def register(main, user_errors, robot_help: str) -> None:
                   help=ROUTE_HELP)
     @click.option("--json", "json_file", default=None, metavar="FILE",
                   help="Write t, q, qd (and tau, status) as JSON to FILE ('-': stdout).")
+    @click.option("--torque-from", "torque_file", default=None, metavar="TRAJ.yaml",
+                  help="Apply the inverse-dynamics torque along this trajectory file (a "
+                  "planned motion of 'symdyn plan --out', or a task) as a piecewise-linear "
+                  "torque profile, starting from its first q and qd unless --q0/--qd0.")
     @click.pass_obj
     def simulate(state, robot, duration, q0, qd0, method, rtol, atol, friction,
-                 friction_velocity, no_limits, samples, route, json_file):
+                 friction_velocity, no_limits, samples, route, json_file, torque_file):
         """Simulate ROBOT from rest (or --q0/--qd0) with zero torque for --duration s.
 
         Uses the generated forward dynamics in a compiled Dormand-Prince
@@ -111,6 +102,7 @@ def register(main, user_errors, robot_help: str) -> None:
         \b
         Example:
           symdyn simulate puma560 --duration 1 --friction off --json fall.json
+          symdyn simulate panda --duration 2 --torque-from plan.yaml --json -
         """
         import numpy as np
 
@@ -118,12 +110,20 @@ def register(main, user_errors, robot_help: str) -> None:
         from symdyn.run.simulation import simulate as run
         with user_errors(state):
             spec = load_robot(robot)
-            start = _floats(q0, "--q0", spec.n) or [0.0] * spec.n
-            rates = _floats(qd0, "--qd0", spec.n)
+            start = joint_values(q0, "--q0", spec.n) or [0.0] * spec.n
+            rates = joint_values(qd0, "--qd0", spec.n)
+            torque = None
+            if torque_file:
+                from symdyn.run.analysis import analyse
+                from symdyn.run.trajectory import load
+                profile = load(torque_file, n=spec.n)
+                torque = (profile.t, analyse(spec, profile, route=route).tau)
+                start = joint_values(q0, "--q0", spec.n) or profile.q[0]
+                rates = joint_values(qd0, "--qd0", spec.n) or profile.qd[0]
             t_eval = np.linspace(0, duration, samples) if samples > 1 else None
             state.progress(f"simulating {spec.name} for {duration:g} s")
-            sim = run(spec, duration, start, rates, method=method, rtol=rtol, atol=atol,
-                      t_eval=t_eval, limits=not no_limits,
+            sim = run(spec, duration, start, rates, torque=torque, method=method, rtol=rtol,
+                      atol=atol, t_eval=t_eval, limits=not no_limits,
                       friction={"model": True, "off": False}.get(friction, friction),
                       friction_velocity=friction_velocity, route=route,
                       progress=state.progress)

@@ -19,7 +19,11 @@ JOINTS = ("revolute", "prismatic")
 
 
 TOP_FIELDS = ("name", "description", "convention", "gravity", "links", "parameters", "strict",
-              "warning_note", "physical", "tool")
+              "warning_note", "physical", "tool", "payload")
+
+
+#: Fields of ``payload``: a rigid body fixed to the tool frame (com and inertia in tool axes).
+PAYLOAD_FIELDS = ("mass", "com", "inertia")
 
 
 #: ``physical: check`` (default): a non-physical inertia is an error; ``warn``: loaded with
@@ -28,12 +32,14 @@ PHYSICAL_MODES = ("check", "warn")
 
 
 LINK_FIELDS = ("joint", "a", "alpha", "d", "theta", "mass", "com", "inertia", "motor",
-               "friction", "limits", "point_masses", "actuator")
+               "friction", "limits", "velocity_limit", "torque_limit", "point_masses",
+               "actuator")
 
 
 #: Fields of a link in a ``convention: urdf`` spec (joint placement instead of DH).
 PLACEMENT_FIELDS = ("joint", "origin", "axis", "mass", "com", "inertia", "inertia_rpy",
-                    "motor", "friction", "limits", "point_masses", "actuator")
+                    "motor", "friction", "limits", "velocity_limit", "torque_limit",
+                    "point_masses", "actuator")
 
 
 DH_FIELDS = ("a", "alpha", "d", "theta")
