@@ -7,6 +7,12 @@
    alternately ``--rounds`` times keeping its best (``benchmarks/evaluate.py``). The
    code timed is the committed ``generated/ROBOT/`` (the drift test keeps it equal to
    what ``symdyn generate`` writes). Targets of issue 22 are printed beside.
+   Under each robot, ``sincos alone``: the time of the sine-cosine pairs each
+   function calls (``calls`` of ``generated/ROBOT/report.json``; one ``sincos`` of a
+   joint angle of the same states per pair, in a C loop compiled like the harness),
+   as a ratio of the same Pinocchio algorithm. It is the part of each ratio that
+   correctly rounded libm calls take whatever the arithmetic costs: where it is
+   above a target, no operation count meets that target.
 2. **What a model change costs** (``--times``): wall and child CPU seconds of
    ``symdyn generate panda``, ``symdyn check`` and ``symdyn generate`` of the held-out
    generic 7-joint arm (``benchmarks/generic_arms.py``, seed 0), the first
@@ -27,7 +33,9 @@ the harness of ``benchmarks/pinocchio_harness.cpp`` is built (minutes, once).
 from __future__ import annotations
 
 import argparse
+import json
 import os
+import subprocess
 import sys
 import tempfile
 import warnings
@@ -46,8 +54,72 @@ import evaluate  # noqa: E402  (benchmarks/evaluate.py)
 from urdf import timed  # noqa: E402  (benchmarks/urdf.py)
 
 
-def speed_ratios(name: str, args, pinbench: Path) -> dict[str, float]:
-    """Best-of-rounds ns per call of ours and Pinocchio's; the ratios of :data:`COLUMNS`."""
+# k sincos calls per state on the state's first k joint angles, k = 1..n, timed like
+# the harness of benchmarks/evaluate.py times a generated function (same input file).
+SINCOS_LOOP = r"""#define _GNU_SOURCE 1
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <time.h>
+static double now_ns(void) {
+    struct timespec t; clock_gettime(CLOCK_MONOTONIC, &t);
+    return 1e9 * (double)t.tv_sec + (double)t.tv_nsec;
+}
+int main(int argc, char **argv) {
+    FILE *in = fopen(argv[1], "r");
+    int n, k; double g[3]; long K, i, j, r, pass;
+    char line[4096];
+    if (!in || fscanf(in, "%d %lf %lf %lf", &n, &g[0], &g[1], &g[2]) != 4) return 1;
+    if (!fgets(line, sizeof line, in)) return 1;
+    for (i = 0; i < n; i++) if (!fgets(line, sizeof line, in)) return 1;
+    if (fscanf(in, "%ld", &K) != 1) return 1;
+    double *Q = malloc(sizeof(double) * n * K), skip;
+    for (i = 0; i < K; i++) {
+        for (j = 0; j < n; j++) if (fscanf(in, "%lf", &Q[i * n + j]) != 1) return 1;
+        for (j = 0; j < 2 * n; j++) if (fscanf(in, "%lf", &skip) != 1) return 1;
+    }
+    long reps = 200000 / K > 1 ? 200000 / K : 1;
+    volatile double sink = 0;
+    for (k = 1; k <= n; k++) {
+        double best = 1e30;
+        for (pass = 0; pass < 7; pass++) {
+            double t0 = now_ns();
+            for (r = 0; r < reps; r++) for (i = 0; i < K; i++) {
+                double acc = 0, s, c;
+                for (j = 0; j < k; j++) { sincos(Q[i * n + j], &s, &c); acc += s * c; }
+                sink += acc;
+            }
+            double t = (now_ns() - t0) / (double)(K * reps); if (t < best) best = t;
+        }
+        printf("%d %.6g\n", k, best);
+    }
+    (void)sink;
+    return 0;
+}
+"""
+
+
+def sincos_times(input_file: Path, work: Path) -> dict[int, float]:
+    """ns per state of k sincos calls, k = 1..n, on the states of *input_file*."""
+    source = work / "sincos_loop.c"
+    source.write_text(SINCOS_LOOP)
+    binary = work / "sincos_loop"
+    subprocess.run(["gcc", *evaluate.CFLAGS, str(source), "-o", str(binary), "-lm"],
+                   check=True)
+    times = evaluate.run(binary, input_file)
+    return {int(k): t for k, t in times.items()}
+
+
+def sincos_pairs(name: str, function: str) -> int:
+    """The sine-cosine pairs the shipped *function* calls (its report's counts)."""
+    report = json.loads((ROOT / "generated" / name / "report.json").read_text())
+    calls = report["emitted"][function].get("calls", {})
+    return max(calls.get("sin", 0), calls.get("cos", 0))
+
+
+def speed_ratios(name: str, args, pinbench: Path) -> tuple[dict[str, float], dict[str, float]]:
+    """Best-of-rounds ns per call of ours and Pinocchio's; the ratios of :data:`COLUMNS`,
+    and the sincos calls' alone (``sincos alone`` of the module docstring)."""
     import oracle.pin_model as pin_model_module
     import pinocchio as pin
 
@@ -70,9 +142,13 @@ def speed_ratios(name: str, args, pinbench: Path) -> dict[str, float]:
             harness = evaluate.compile_c(ROOT / "generated" / name, spec.name, work)
             ours, theirs = evaluate.best_alternating(pinbench, harness, input_file,
                                                      args.rounds)
+            trig = sincos_times(input_file, work)
     finally:
         pin_model_module.pin_model = original
-    return {f"{a}/{b}": ours[a] / theirs[b] for a, b in COLUMNS}
+    ratios = {f"{a}/{b}": ours[a] / theirs[b] for a, b in COLUMNS}
+    floors = {f"{a}/{b}": trig.get(sincos_pairs(spec.name, a), 0.0) / theirs[b]
+              for a, b in COLUMNS}
+    return ratios, floors
 
 
 def model_change_times(cad: Path | None) -> None:
@@ -118,7 +194,7 @@ def main(argv=None) -> int:
           f"{args.rounds} alternating runs (load {os.getloadavg()[0]:.1f})")
     print(f"  {'robot':<9}" + "".join(f"{a + '/' + b:>16}" for a, b in COLUMNS))
     for name in args.robot or list(TARGETS):
-        ratios = speed_ratios(name, args, pinbench)
+        ratios, floors = speed_ratios(name, args, pinbench)
         targets = TARGETS.get(name, (None,) * 4)
         cells = []
         for (a, b), target in zip(COLUMNS, targets):
@@ -126,6 +202,8 @@ def main(argv=None) -> int:
             mark = "" if target is None else (" ok" if ratio <= target else " MISSED")
             cells.append(f"{ratio:.3f}{mark}".rjust(16))
         print(f"  {name:<9}" + "".join(cells), flush=True)
+        print(f"    {'sincos alone':<13}" + "".join(f"{floors[f'{a}/{b}']:.3f}".rjust(16)
+                                                   for a, b in COLUMNS), flush=True)
     print("  targets: " + "; ".join(f"{n} " + " ".join(f"{t:.2f}" for t in ts)
                                     for n, ts in TARGETS.items()))
     if args.times:
