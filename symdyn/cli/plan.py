@@ -14,7 +14,8 @@ import click
 
 from symdyn.cli.common import EXIT_CHECK_FAILED, joint_values
 from symdyn.codegen.buildcache import ROUTES
-from symdyn.errors import PlanningError, SymdynError
+from symdyn.errors import PlanningError
+from symdyn.plotting import pyplot
 from symdyn.run.optimal import OBJECTIVES
 
 __all__ = ["plan_command", "plot_plan"]
@@ -23,13 +24,7 @@ __all__ = ["plan_command", "plot_plan"]
 def plot_plan(result, folder, formats=("png", "svg")) -> list[Path]:
     """Angles, velocities and torques of a :class:`~symdyn.run.optimal.Plan` (with its
     velocity and torque limits dashed), one figure each, PNG and SVG in *folder*."""
-    try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        raise SymdynError("--plots needs matplotlib, a dependency of symdyn that is missing "
-                          "here: pip install matplotlib") from None
+    plt = pyplot("--plots")
     import numpy as np
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)

@@ -11,6 +11,8 @@ import io
 
 import numpy as np
 
+from symdyn.plotting import pyplot
+
 __all__ = ["pole_zero_map", "pole_movement", "figures"]
 
 _META = {"png": {"Software": None}, "svg": {"Date": None}}
@@ -41,9 +43,7 @@ def _label(row: dict) -> str:
 
 def pole_zero_map(rows: list[dict], stem: str = "pole_zero_map") -> dict[str, bytes]:
     """Identified discrete poles (x) and zeros (o) of every successful row, unit circle."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot("the identification plots")
 
     fig, ax = plt.subplots(figsize=(6.4, 4.8))
     circle = np.exp(1j * np.linspace(0, 2 * np.pi, 400))
@@ -76,9 +76,7 @@ def pole_movement(rows: list[dict], key: str, stem: str = "pole_movement"
 
     *key* is a row field (``dt``, ``sigma``) or ``q0_deg[k]`` / ``values_deg[k]``.
     """
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot("the identification plots")
 
     def value(row):
         if "[" in key:

@@ -31,6 +31,7 @@ from pathlib import Path
 import numpy as np
 
 from symdyn.errors import SpecWarning, SymdynError
+from symdyn.plotting import pyplot
 from symdyn.robot.loader import load_robot
 from symdyn.run.analysis import Analysis, analyse
 from symdyn.run.trajectory import Trajectory
@@ -104,13 +105,7 @@ class Comparison:
     def plots(self, folder, formats=("png", "svg")) -> list[Path]:
         """Angles, velocities, accelerations, torques and cumulative energy (the IRB 140 study
         Figs. 8–15), one figure each, saved as PNG and SVG in *folder*."""
-        try:
-            import matplotlib
-            matplotlib.use("Agg")
-            import matplotlib.pyplot as plt
-        except ImportError:
-            raise SymdynError("plots need matplotlib, a dependency of symdyn that is missing "
-                              "here: pip install matplotlib") from None
+        plt = pyplot("the comparison's plots")
         folder = Path(folder)
         folder.mkdir(parents=True, exist_ok=True)
         traj = self.trajectory

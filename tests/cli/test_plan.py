@@ -13,8 +13,12 @@ TO = "1.2,0.3,-0.6,-1.2,0.8,2.2,-0.4"
 def test_plan_writes_a_file_that_analyse_reads(run, tmp_path):
     out = tmp_path / "plan.yaml"
     planned = run("plan", "panda", "--from", FROM, "--to", TO, "--duration", "2",
-                  "--intervals", "20", "--out", str(out), "--json")
+                  "--intervals", "20", "--out", str(out), "--json",
+                  "--plots", str(tmp_path / "plots"))
     assert planned.returncode == 0, planned.stderr
+    assert sorted(p.name for p in (tmp_path / "plots").iterdir()) == [
+        f"plan_{stem}.{kind}" for stem in ("angles", "torques", "velocities")
+        for kind in ("png", "svg")]
     data = json.loads(planned.stdout)           # the Ipopt log went to stderr
     assert data["status"] == "Solve_Succeeded" and data["success"] is True
     assert data["robot"] == "panda" and data["intervals"] == 20
