@@ -74,12 +74,21 @@ PIN_NAMES = {"tau": "rnea", "M": "crba", "C": "coriolis", "G": "gravity", "qdd":
 
 # The C timing loop. It reads the same input file as Pinocchio's harness
 # (model lines skipped) and times each generated function like pinbench does.
-HARNESS = r"""#define _POSIX_C_SOURCE 199309L
+HARNESS = r"""#define _GNU_SOURCE 1
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <time.h>
 #include "ROBOT.h"
 #define N ROBOT_N
+/* k sincos calls on the state's first k joint angles: what k sine-cosine pairs of a
+   generated function cost alone (benchmarks/table.py, "sincos alone") */
+static void sincos_first(const double *q, int k, double *out) {
+    double acc = 0, s, c;
+    int j;
+    for (j = 0; j < k; j++) { sincos(q[j], &s, &c); acc += s * c; }
+    out[0] = acc;
+}
 static double now_ns(void) {
     struct timespec t; clock_gettime(CLOCK_MONOTONIC, &t);
     return 1e9 * (double)t.tv_sec + (double)t.tv_nsec;
@@ -113,6 +122,11 @@ int main(int argc, char **argv) {
     BENCH("C", ROBOT_C(&Q[i * N], &V[i * N], out));
     BENCH("G", ROBOT_G(&Q[i * N], out));
     BENCH("qdd", ROBOT_qdd(&Q[i * N], &V[i * N], &T[i * N], out));
+    for (j = 1; j <= N; j++) {
+        char label[32];
+        snprintf(label, sizeof label, "sincos%ld", j);
+        BENCH(label, sincos_first(&Q[i * N], (int)j, out));
+    }
     (void)sink;
     return 0;
 }

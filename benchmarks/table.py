@@ -9,7 +9,7 @@
    what ``symdyn generate`` writes). Targets of issue 22 are printed beside.
    Under each robot, ``sincos alone``: the time of the sine-cosine pairs each
    function calls (``calls`` of ``generated/ROBOT/report.json``; one ``sincos`` of a
-   joint angle of the same states per pair, in a C loop compiled like the harness),
+   joint angle of the same states per pair, timed in the same harness as the functions),
    as a ratio of the same Pinocchio algorithm. It is the part of each ratio that
    correctly rounded libm calls take whatever the arithmetic costs: where it is
    above a target, no operation count meets that target.
@@ -35,7 +35,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import subprocess
 import sys
 import tempfile
 import warnings
@@ -52,62 +51,6 @@ COLUMNS = (("tau", "rnea"), ("M", "crba"), ("C", "coriolis"), ("qdd", "aba"))
 
 import evaluate  # noqa: E402  (benchmarks/evaluate.py)
 from urdf import timed  # noqa: E402  (benchmarks/urdf.py)
-
-
-# k sincos calls per state on the state's first k joint angles, k = 1..n, timed like
-# the harness of benchmarks/evaluate.py times a generated function (same input file).
-SINCOS_LOOP = r"""#define _GNU_SOURCE 1
-#include <math.h>
-#include <stdio.h>
-#include <stdlib.h>
-#include <time.h>
-static double now_ns(void) {
-    struct timespec t; clock_gettime(CLOCK_MONOTONIC, &t);
-    return 1e9 * (double)t.tv_sec + (double)t.tv_nsec;
-}
-int main(int argc, char **argv) {
-    FILE *in = fopen(argv[1], "r");
-    int n, k; double g[3]; long K, i, j, r, pass;
-    char line[4096];
-    if (!in || fscanf(in, "%d %lf %lf %lf", &n, &g[0], &g[1], &g[2]) != 4) return 1;
-    if (!fgets(line, sizeof line, in)) return 1;
-    for (i = 0; i < n; i++) if (!fgets(line, sizeof line, in)) return 1;
-    if (fscanf(in, "%ld", &K) != 1) return 1;
-    double *Q = malloc(sizeof(double) * n * K), skip;
-    for (i = 0; i < K; i++) {
-        for (j = 0; j < n; j++) if (fscanf(in, "%lf", &Q[i * n + j]) != 1) return 1;
-        for (j = 0; j < 2 * n; j++) if (fscanf(in, "%lf", &skip) != 1) return 1;
-    }
-    long reps = 200000 / K > 1 ? 200000 / K : 1;
-    volatile double sink = 0;
-    for (k = 1; k <= n; k++) {
-        double best = 1e30;
-        for (pass = 0; pass < 7; pass++) {
-            double t0 = now_ns();
-            for (r = 0; r < reps; r++) for (i = 0; i < K; i++) {
-                double acc = 0, s, c;
-                for (j = 0; j < k; j++) { sincos(Q[i * n + j], &s, &c); acc += s * c; }
-                sink += acc;
-            }
-            double t = (now_ns() - t0) / (double)(K * reps); if (t < best) best = t;
-        }
-        printf("%d %.6g\n", k, best);
-    }
-    (void)sink;
-    return 0;
-}
-"""
-
-
-def sincos_times(input_file: Path, work: Path) -> dict[int, float]:
-    """ns per state of k sincos calls, k = 1..n, on the states of *input_file*."""
-    source = work / "sincos_loop.c"
-    source.write_text(SINCOS_LOOP)
-    binary = work / "sincos_loop"
-    subprocess.run(["gcc", *evaluate.CFLAGS, str(source), "-o", str(binary), "-lm"],
-                   check=True)
-    times = evaluate.run(binary, input_file)
-    return {int(k): t for k, t in times.items()}
 
 
 def sincos_pairs(name: str, function: str) -> int:
@@ -142,11 +85,10 @@ def speed_ratios(name: str, args, pinbench: Path) -> tuple[dict[str, float], dic
             harness = evaluate.compile_c(ROOT / "generated" / name, spec.name, work)
             ours, theirs = evaluate.best_alternating(pinbench, harness, input_file,
                                                      args.rounds)
-            trig = sincos_times(input_file, work)
     finally:
         pin_model_module.pin_model = original
     ratios = {f"{a}/{b}": ours[a] / theirs[b] for a, b in COLUMNS}
-    floors = {f"{a}/{b}": trig.get(sincos_pairs(spec.name, a), 0.0) / theirs[b]
+    floors = {f"{a}/{b}": ours.get(f"sincos{sincos_pairs(spec.name, a)}", 0.0) / theirs[b]
               for a, b in COLUMNS}
     return ratios, floors
 
