@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 import sympy as sp
 
 from symdyn.program.conversion import to_sympy
+from symdyn.program.symengine_calculus import symengine_jacobian
 from symdyn.robot.spec import RobotSpec
 
 __all__ = ["Dynamics", "joint_symbols", "friction_vector", "motor_inertia_matrix",
@@ -101,10 +102,10 @@ def jacobian(exprs: sp.Matrix, variables: sp.Matrix) -> sp.Matrix:
     """
     try:
         import symengine
-        converted = [symengine.sympify(e) for e in exprs]
-        names = [symengine.sympify(v) for v in variables]
-        flat = to_sympy([e.diff(v) for e in converted for v in names], variables)
-        return sp.Matrix(len(converted), len(names), flat)
+        rows = symengine_jacobian([symengine.sympify(e) for e in exprs],
+                                  [symengine.sympify(v) for v in variables])
+        flat = to_sympy([entry for row in rows for entry in row], variables)
+        return sp.Matrix(len(rows), len(variables), flat)
     except (ImportError, TypeError, NotImplementedError, RuntimeError, AttributeError):
         return sp.Matrix(exprs).jacobian(variables)
 

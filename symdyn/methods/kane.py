@@ -56,6 +56,7 @@ from sympy.physics.mechanics import (
 from symdyn.dynamics.result import Dynamics, friction_vector, joint_symbols, motor_inertia_matrix
 from symdyn.errors import SymdynError
 from symdyn.program.conversion import to_symengine, to_sympy
+from symdyn.program.symengine_calculus import symengine_jacobian
 from symdyn.robot.bodies import link_bodies
 from symdyn.robot.spec import RobotSpec
 
@@ -431,9 +432,9 @@ def _derive(robot: RobotSpec) -> Dynamics:
     motor_se = to_symengine(list(motors), memo)
     mass_se = [m + j for m, j in zip(mass_se, motor_se)]
     half = se.Rational(1, 2)
-    # C = ½ ∂c/∂qd (see :func:`symdyn.dynamics.result.christoffel_from_bias`), symengine's
-    # derivative visiting each node of the DAG once
-    coriolis_se = [half * bias_se[k].diff(se_qd[j]) for k in range(n) for j in range(n)]
+    # C = ½ ∂c/∂qd (see :func:`symdyn.dynamics.result.christoffel_from_bias`), the entries
+    # differentiated together so that a shared part is differentiated once
+    coriolis_se = [half * entry for row in symengine_jacobian(bias_se, se_qd) for entry in row]
     torque_se = [se.Add(*[mass_se[k * n + j] * se_qdd[j] for j in range(n)])
                  + bias_se[k] + gravity_se[k] for k in range(n)]
     symbols = list(q) + list(qd) + list(qdd) + list(robot.params)

@@ -33,6 +33,7 @@ import sympy as sp
 from symdyn.dynamics.result import Dynamics, friction_vector, joint_symbols, motor_inertia_matrix
 from symdyn.methods.spatial import dot
 from symdyn.program.conversion import to_symengine, to_sympy
+from symdyn.program.symengine_calculus import symengine_jacobian
 from symdyn.robot.bodies import link_bodies
 from symdyn.robot.kinematics import com_jacobians, forward_kinematics, point_jacobians
 from symdyn.robot.spec import RobotSpec
@@ -102,14 +103,13 @@ def lagrangian_terms(robot: RobotSpec, q, qd) -> tuple[list, list, list]:
 
     qs = to_symengine(list(q), memo)
     rates = to_symengine(list(qd), memo)
-    # dM[k][i][j] = ∂M_ij/∂q_k, once per symmetric pair
-    dM = []
-    for k in range(n):
-        table = [[zero] * n for _ in range(n)]
-        for i in range(n):
-            for j in range(i, n):
-                table[i][j] = table[j][i] = mass_matrix[i][j].diff(qs[k])
-        dM.append(table)
+    # dM[k][i][j] = ∂M_ij/∂q_k, once per symmetric pair, all pairs differentiated together
+    pairs = [(i, j) for i in range(n) for j in range(i, n)]
+    partials = symengine_jacobian([mass_matrix[i][j] for i, j in pairs], qs)
+    dM = [[[zero] * n for _ in range(n)] for _ in range(n)]
+    for (i, j), row in zip(pairs, partials):
+        for k in range(n):
+            dM[k][i][j] = dM[k][j][i] = row[k]
     half = se.Rational(1, 2)
     coriolis = [[half * se.Add(*[(dM[i][k][j] + dM[j][k][i] - dM[k][i][j]) * rates[i]
                                  for i in range(n)])

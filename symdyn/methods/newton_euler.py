@@ -40,6 +40,7 @@ from symdyn.methods.spatial import (
     transpose_vec,
 )
 from symdyn.program.conversion import to_sympy
+from symdyn.program.symengine_calculus import symengine_jacobian
 from symdyn.robot.bodies import link_bodies
 from symdyn.robot.kinematics import link_transform
 from symdyn.robot.spec import RobotSpec
@@ -160,9 +161,9 @@ def _to_sympy(values, symbols, memo: dict | None = None) -> sp.Matrix:
 
 
 def _se_jacobian(values, variables, symbols, memo: dict | None = None) -> sp.Matrix:
-    names = [se.sympify(v) for v in variables]
-    flat = to_sympy([v.diff(x) for v in values for x in names], symbols, memo)
-    return sp.Matrix(len(values), len(names), flat)
+    rows = symengine_jacobian(values, [se.sympify(v) for v in variables])
+    flat = to_sympy([entry for row in rows for entry in row], symbols, memo)
+    return sp.Matrix(len(values), len(variables), flat)
 
 
 def inverse_dynamics(robot: RobotSpec, q: sp.Matrix, qd: sp.Matrix, qdd: sp.Matrix,

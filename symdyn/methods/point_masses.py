@@ -12,6 +12,7 @@ import sympy as sp
 
 from symdyn.dynamics.result import Dynamics, friction_vector, joint_symbols, motor_inertia_matrix
 from symdyn.program.conversion import to_sympy
+from symdyn.program.symengine_calculus import symengine_jacobian
 from symdyn.robot.bodies import link_bodies
 from symdyn.robot.kinematics import forward_kinematics
 from symdyn.robot.point_masses import equivalent
@@ -65,8 +66,8 @@ def derive(robot, systems=None):
         for b in range(a):
             mass_matrix[a][b] = mass_matrix[b][a]
     rates = [se.sympify(x) for x in qd]
-    dM = [[[mass_matrix[i][j].diff(qs[k]) for j in range(n)] for i in range(n)]
-          for k in range(n)]
+    partials = symengine_jacobian([entry for row in mass_matrix for entry in row], qs)
+    dM = [[[partials[i * n + j][k] for j in range(n)] for i in range(n)] for k in range(n)]
     coriolis = [[sum(((dM[i][k][j] + dM[j][k][i] - dM[k][i][j]) * rates[i]
                       for i in range(n)), se.Integer(0)) / 2 for j in range(n)]
                 for k in range(n)]

@@ -42,7 +42,7 @@ import sympy as sp
 
 from symdyn.program.walk import deep_recursion
 
-__all__ = ["to_symengine", "to_sympy", "symengine_derivative", "ToSymengine", "ToSympy", "UnsupportedNode",
+__all__ = ["to_symengine", "to_sympy", "ToSymengine", "ToSympy", "UnsupportedNode",
            "SYMENGINE_FUNCTIONS"]
 
 #: sympy function classes and the name of the symengine function of each.
@@ -178,49 +178,6 @@ def to_symengine(exprs: Iterable, memo: dict | None = None) -> list:
     through ``symengine.sympify``.
     """
     return ToSymengine(memo=memo).convert(exprs)
-
-
-def symengine_derivative(expr, variable, memo: dict | None = None):
-    """``expr.diff(variable)`` of a symengine expression, rebuilt into canonical form.
-
-    symengine's ``diff`` can return a sum that holds one term twice, as two entries
-    of its dictionary that compare unequal until something is substituted; its
-    ``cse`` then keeps one of them (a derivative came out half its value at a state
-    on a 2-joint arm whose Newton–Euler M has ``-(-q2 - 1/10)``). Rebuilding every
-    sum and product from its arguments merges such terms. *memo* (shared between
-    calls) rebuilds each distinct subtree once.
-
-    Examples
-    --------
-    >>> x = se.Symbol("x")
-    >>> symengine_derivative(x ** 3 + 2 * x, x)
-    2 + 3*x**2
-    """
-    memo = {} if memo is None else memo
-
-    def rebuilt(node):
-        got = memo.get(node)
-        if got is not None:
-            return got
-        old = node.args
-        new = [rebuilt(a) for a in old]
-        if isinstance(node, se.Add):
-            # a sum is made again from its terms: that merges a term held twice
-            candidate = se.Add(*new)
-            got = node if candidate == node else candidate
-        elif all(a == b for a, b in zip(new, old)):
-            got = node               # unchanged: keep the very object (CSE shares it)
-        elif isinstance(node, se.Mul):
-            got = se.Mul(*new)
-        elif isinstance(node, se.Pow):
-            got = se.Pow(*new)
-        else:
-            got = node.func(*new)
-        memo[node] = got
-        return got
-
-    with deep_recursion():
-        return rebuilt(expr.diff(variable))
 
 
 def to_sympy(exprs: Iterable, symbols: Iterable[sp.Symbol] = (), memo: dict | None = None

@@ -38,7 +38,8 @@ import mpmath
 
 from symdyn.dynamics.result import Dynamics
 from symdyn.dynamics.signatures import DERIVATIVE_FUNCTIONS, RESULT_ARRAYS
-from symdyn.program.conversion import symengine_derivative, to_symengine
+from symdyn.program.conversion import to_symengine
+from symdyn.program.symengine_calculus import symengine_jacobian
 from symdyn.program.form import Program
 from symdyn.verify.high_precision import HighPrecisionEvaluator
 
@@ -90,9 +91,10 @@ def symbolic_jacobians(dyn: Dynamics, memo: dict | None = None) -> list:
     memo = {} if memo is None else memo
     tau = to_symengine(list(dyn.tau), memo)
     q, qd = to_symengine(list(dyn.q), memo), to_symengine(list(dyn.qd), memo)
-    rebuilt: dict = {}
-    return [symengine_derivative(t, x, rebuilt) for t in tau for x in q] + \
-        [symengine_derivative(t, x, rebuilt) for t in tau for x in qd]
+    rows = symengine_jacobian(tau, q + qd, memo={})
+    n = len(q)
+    return [entry for row in rows for entry in row[:n]] + \
+        [entry for row in rows for entry in row[n:]]
 
 
 def jacobian_values(dyn: Dynamics, variables: Sequence, samples: Sequence[dict],

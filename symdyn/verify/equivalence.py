@@ -25,7 +25,8 @@ import sympy as sp
 
 from symdyn.dynamics.result import METHODS, Dynamics
 from symdyn.methods import derive
-from symdyn.program.conversion import symengine_derivative, to_symengine
+from symdyn.program.conversion import to_symengine
+from symdyn.program.symengine_calculus import symengine_jacobian
 from symdyn.program.form import Program
 from symdyn.robot.inertia import RELATIVE_TOLERANCE
 from symdyn.robot.loader import load_robot
@@ -278,9 +279,8 @@ def _checked_outputs(dyn: Dynamics) -> list:
     q, qd = conv(dyn.q), conv(dyn.qd)
     cqd = [sum((coriolis[i * n + j] * qd[j] for j in range(n)), se.Integer(0))
            for i in range(n)]
-    rebuilt: dict = {}
-    mdot = [sum((symengine_derivative(m, q[k], rebuilt) * qd[k] for k in range(n)),
-                se.Integer(0)) for m in mass]
+    partials = symengine_jacobian(mass, q, memo={})
+    mdot = [sum((row[k] * qd[k] for k in range(n)), se.Integer(0)) for row in partials]
     return mass + cqd + conv(dyn.G) + conv(dyn.tau) + mdot + coriolis
 
 
