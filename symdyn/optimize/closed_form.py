@@ -203,7 +203,8 @@ class Expansion:
 
 
 def expand_outputs(inputs: Mapping, outputs: Mapping, robot: RobotSpec | None = None, *,
-                   angle_sums: str = ANGLE_SUMS, max_terms: int | None = None) -> Expansion:
+                   angle_sums: str = ANGLE_SUMS, max_terms: int | None = None,
+                   peak: list | None = None) -> Expansion:
     """Expand matrices into polynomials of one ring, reduced by ``c² + s² = 1`` as it goes.
 
     Parameters
@@ -216,6 +217,9 @@ def expand_outputs(inputs: Mapping, outputs: Mapping, robot: RobotSpec | None = 
     angle_sums : {"cheapest", "calls", "products", "none"}
     max_terms : int, optional
         :class:`~symdyn.optimize.trigring.TooLarge` as soon as the polynomials hold more terms.
+    peak : list, optional
+        One element, raised to the largest count tested against *max_terms*
+        (see :func:`~symdyn.optimize.trigring.make_ring`).
 
     Returns
     -------
@@ -239,7 +243,7 @@ def expand_outputs(inputs: Mapping, outputs: Mapping, robot: RobotSpec | None = 
     use_sums = angle_sums != "none" and robot is not None
     singles, sum_angles, new = trig_angles(prepared, robot, use_sums)
     base, base_polys = make_ring(singles, [], list(prepared.input_symbols), "c", entries,
-                                  max_terms=max_terms, atoms=atoms)
+                                  max_terms=max_terms, atoms=atoms, peak=peak)
     polys, shapes, k = {}, {}, 0
     for name, m in prepared.outputs.items():
         polys[name] = tuple(base_polys[k:k + m.rows * m.cols])

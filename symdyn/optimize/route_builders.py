@@ -35,7 +35,7 @@ from symdyn.program.nodes import ProgramError
 from symdyn.program.opcount import OpCount, count_ops
 from symdyn.robot.spec import RobotSpec
 
-__all__ = ['CSE_RAW_MARGIN', 'raw_operations', 'Route', 'matrix_of', 'tau_program', 'kinematics_route', 'tau_derivatives_route', 'qdd_derivatives_route', 'crba_program', 'coriolis_recursion_program', 'mass_matrix_passes', 'closed_form_route', 'method_cse_routes', 'best_cse', 'cse_backends_for', 'closed_form_budget', 'CLOSED_FORM_TERMS_PER_OP', 'CLOSED_FORM_C_TERMS_PER_OP', 'CLOSED_FORM_MIN_TERMS', 'SYMPY_CSE_NODES', 'SYMPY_CSE_MARGIN']
+__all__ = ['CSE_RAW_MARGIN', 'raw_operations', 'Route', 'matrix_of', 'tau_program', 'kinematics_route', 'tau_derivatives_route', 'qdd_derivatives_route', 'crba_program', 'coriolis_recursion_program', 'mass_matrix_passes', 'closed_form_route', 'SharedExpansion', 'mass_cap_for_coriolis', 'method_cse_routes', 'best_cse', 'cse_backends_for', 'closed_form_budget', 'CLOSED_FORM_TERMS_PER_OP', 'CLOSED_FORM_C_TERMS_PER_OP', 'CLOSED_FORM_MIN_TERMS', 'SYMPY_CSE_NODES', 'SYMPY_CSE_MARGIN']
 
 
 def matrix_of(dyn: Dynamics, output: str) -> sp.Matrix:
@@ -253,20 +253,76 @@ def mass_matrix_passes(robot: RobotSpec, angle_sums: str) -> Program:
     return Program(merged.inputs, merged.assignments, {"M": sp.Matrix(entries)}).prune()
 
 
-def closed_form_route(output, dyn, inputs, robot, q, qd, budget, angle_sums) -> Program:
+class SharedExpansion:
+    """The expansion of one derived M, made once for every budget asked of it.
+
+    M's closed form and C's (built from M's expansion) expand the same M, each within
+    its own budget of terms. The first :meth:`get` expands with the largest budget it
+    is told of (*budgets*) and records the peak count
+    (:func:`~symdyn.optimize.trigring.make_ring`); every :meth:`get` then gives exactly
+    what an expansion within its own budget would: the Expansion, or TooLarge with
+    the same message. A budget above the one expanded with, after that expansion gave
+    up, expands again.
+
+    Parameters
+    ----------
+    dyn : Dynamics
+    inputs : mapping
+    robot : RobotSpec
+    angle_sums : str
+    budgets : iterable of int or None
+        The budgets the routes will ask for (None: unlimited).
+    """
+
+    def __init__(self, dyn: Dynamics, inputs, robot: RobotSpec, angle_sums: str,
+                 budgets: Iterable[int | None] = ()):
+        self._arguments = (inputs, {"M": matrix_of(dyn, "M")}, robot)
+        self.angle_sums = angle_sums
+        self._budgets = list(budgets)
+        self._runs: list[tuple[int | None, object, int]] = []   # (budget, expansion, peak)
+
+    def get(self, budget: int | None):
+        """M's expansion within *budget* terms, or :class:`TooLarge` (as
+        :func:`~symdyn.optimize.closed_form.expand_outputs` with ``max_terms=budget``)."""
+        for used, expansion, peak in self._runs:
+            # a run that finished decides every budget; one that gave up, those below it
+            if expansion is not None or (budget is not None and used is not None
+                                         and budget <= used):
+                return self._outcome(budget, expansion, peak)
+        caps = [budget] + (self._budgets if not self._runs else [])
+        cap = None if None in caps else max(caps)
+        peak = [0]
+        try:
+            expansion = expand_outputs(*self._arguments, angle_sums=self.angle_sums,
+                                       max_terms=cap, peak=peak)
+        except TooLarge:
+            expansion = None
+        self._runs.append((cap, expansion, peak[0]))
+        return self._outcome(budget, expansion, peak[0])
+
+    @staticmethod
+    def _outcome(budget: int | None, expansion, peak: int):
+        if expansion is None or (budget is not None and peak > budget):
+            raise TooLarge(f"the expanded form exceeds {budget} terms")
+        return expansion
+
+
+def closed_form_route(output, dyn, inputs, robot, q, qd, budget, angle_sums,
+                      shared: SharedExpansion | None = None) -> Program:
     """The closed form of *output* (M, C or G) of *dyn*, within *budget* terms.
 
     C is built from an expansion of M (:func:`~symdyn.optimize.closed_form.christoffel_expansion`),
-    given up past ``budget / n`` terms (C holds the derivatives of M's entries by
-    every joint angle: about n times M's terms, 4.7 × on the Puma 560, 8.3 × on the
-    Panda). That expansion is made here, not taken from M's own closed form, so that
-    C's route does not depend on whether M's was built first, or in this process.
+    given up past :func:`mass_cap_for_coriolis` terms (C holds the derivatives of M's
+    entries by every joint angle: about n times M's terms, 4.7 × on the Puma 560,
+    8.3 × on the Panda). M's expansion is the same whether M's own route made it
+    first or not: *shared* (a :class:`SharedExpansion` of this *dyn*) makes it once
+    for both routes, each getting what its own budget gives.
     """
+    shared = shared or SharedExpansion(dyn, inputs, robot, angle_sums)
     if output == "C":
-        cap = max(CLOSED_FORM_MIN_TERMS, budget // robot.n) if budget is not None else None
+        cap = mass_cap_for_coriolis(budget, robot.n)
         try:
-            m_expansion = expand_outputs(inputs, {"M": matrix_of(dyn, "M")}, robot,
-                                         angle_sums=angle_sums, max_terms=cap)
+            m_expansion = shared.get(cap)
         except TooLarge:
             raise TooLarge(f"not built: M expands to more than {cap} terms, 1/{robot.n} "
                            f"of C's budget of {budget}") from None
@@ -278,9 +334,16 @@ def closed_form_route(output, dyn, inputs, robot, q, qd, budget, angle_sums) -> 
             expansion = expand_outputs(inputs, {"C": matrix_of(dyn, "C")}, robot,
                                        angle_sums=angle_sums, max_terms=budget)
         return expansion.closed_form(["C"], linear_in=qd)
+    if output == "M":
+        return shared.get(budget).closed_form(["M"])
     expansion = expand_outputs(inputs, {output: matrix_of(dyn, output)}, robot,
                                angle_sums=angle_sums, max_terms=budget)
     return expansion.closed_form([output])
+
+
+def mass_cap_for_coriolis(budget: int | None, n: int) -> int | None:
+    """Most terms M's expansion may hold for C's closed form of *budget* terms."""
+    return max(CLOSED_FORM_MIN_TERMS, budget // n) if budget is not None else None
 
 
 #: The closed form is abandoned once its expansion holds more terms than this many

@@ -61,11 +61,13 @@ from symdyn.optimize.route_builders import (
     CSE_RAW_MARGIN,
     SYMPY_CSE_MARGIN,
     Route,
+    SharedExpansion,
     closed_form_budget,
     closed_form_route,
     coriolis_recursion_program,
     crba_program,
     kinematics_route,
+    mass_cap_for_coriolis,
     mass_matrix_passes,
     method_cse_routes,
     tau_program,
@@ -267,24 +269,32 @@ def route_candidates(robot: RobotSpec | str, dynamics=None, *,
     missing = [o for o in outputs if built is None or o not in built]
     built = {**(built or {}), **(recursion_routes(robot, outputs=missing, angle_sums=angle_sums,
                                                   passes=passes) if missing else {})}
-    result: dict[str, list[Route]] = {}
     say = progress or (lambda message: None)
+    routes: dict[str, list[Route]] = {}
+    cse_lists: dict[str, list[Route]] = {}
     for output in outputs:
         say(output)
-        routes: list[Route] = list(built[output])
-        cse_list: list[Route] = []
+        routes[output] = list(built[output])
+        cse_lists[output] = []
         if output in ("M", "C", "G", "tau") and cse_routes:
-            cse_list = method_cse_routes(output, models, inputs, tuple(cse_backends), angle_sums,
-                                   routes, margin=SYMPY_CSE_MARGIN if prune else None,
-                                   raw_margin=CSE_RAW_MARGIN if prune else None)
-        if output in ("M", "C", "G"):
-            method, dyn = closed_from
-            budget = closed_form_budget(routes + cse_list, output)
-            routes.append(timed_route(output, f"closed_form:{method}", lambda output=output,
-                                 budget=budget: closed_form_route(
-                                     output, dyn, inputs, robot, q, qd, budget, angle_sums)))
-        result[output] = routes + cse_list
-    return result
+            cse_lists[output] = method_cse_routes(
+                output, models, inputs, tuple(cse_backends), angle_sums, routes[output],
+                margin=SYMPY_CSE_MARGIN if prune else None,
+                raw_margin=CSE_RAW_MARGIN if prune else None)
+    # The closed forms come last, once every budget is known: M's and C's both expand
+    # the derived M, which is then expanded once, within the larger of their budgets.
+    method, dyn = closed_from
+    budgets = {output: closed_form_budget(routes[output] + cse_lists[output], output)
+               for output in outputs if output in ("M", "C", "G")}
+    mass_budgets = [budgets["M"]] if "M" in budgets else []
+    if "C" in budgets:
+        mass_budgets.append(mass_cap_for_coriolis(budgets["C"], robot.n))
+    shared = SharedExpansion(dyn, inputs, robot, angle_sums, mass_budgets)
+    for output, budget in budgets.items():
+        routes[output].append(timed_route(
+            output, f"closed_form:{method}", lambda output=output, budget=budget:
+            closed_form_route(output, dyn, inputs, robot, q, qd, budget, angle_sums, shared)))
+    return {output: routes[output] + cse_lists[output] for output in outputs}
 
 
 def cheapest_route(routes: list[Route]) -> Route:

@@ -290,13 +290,14 @@ class TrigRing:
     # ------------------------------------------------------------ conversion
     def to_poly(self, expr: sp.Expr, env: Mapping | None = None, memo: dict | None = None,
                 reduce: bool = False, max_terms: int | None = None,
-                atoms: Mapping | None = None):
+                atoms: Mapping | None = None, peak: list | None = None):
         """The polynomial of *expr*; *env* maps further symbols to polynomials.
 
         With *reduce*, every product is reduced by the identities as it is formed
         (keeps the polynomials of deeply nested expressions small). *atoms* maps
         sines and cosines of *expr* to their generators (as if they had been
-        substituted, without rebuilding *expr*).
+        substituted, without rebuilding *expr*). *peak*, a one-element list, is raised
+        to the number of terms of every polynomial formed (see :func:`make_ring`).
 
         Raises
         ------
@@ -354,6 +355,8 @@ class TrigRing:
                 got = constant(node)
             else:
                 raise ValueError(f"not a polynomial node: {type(node).__name__}")
+            if peak is not None and len(got) > peak[0]:
+                peak[0] = len(got)
             if max_terms is not None and len(got) > max_terms:
                 raise TooLarge(f"the expanded form exceeds {max_terms} terms")
             memo[node] = got
@@ -517,11 +520,18 @@ class TooLarge(ValueError):
 
 
 def make_ring(singles, sums, others, pythagoras, exprs, env=None,
-               max_terms: int | None = None, atoms: Mapping | None = None
-               ) -> tuple[TrigRing, list]:
+               max_terms: int | None = None, atoms: Mapping | None = None,
+               peak: list | None = None) -> tuple[TrigRing, list]:
     """A ring over QQ (irrational constants as generators; EX if that fails) and the
     polynomials of *exprs*; :class:`TooLarge` when they hold more than *max_terms* terms.
-    *atoms*: see :meth:`TrigRing.to_poly`."""
+    *atoms*: see :meth:`TrigRing.to_poly`.
+
+    *peak*, a one-element list, is raised to the largest count the budget was tested
+    on: each polynomial formed, and the running total. The work does not depend on
+    *max_terms* until TooLarge, so a run that ends (returns, or raises TooLarge past
+    a budget B) tells the outcome for any budget: TooLarge exactly when *peak* ends
+    above it (for a budget above B, only if this run returned). That lets one
+    expansion serve several budgets (:class:`~symdyn.optimize.route_builders.SharedExpansion`)."""
     exprs = list(exprs)
     constants = constant_atoms(exprs, atoms)
     for domain in (QQ, EX):
@@ -532,8 +542,10 @@ def make_ring(singles, sums, others, pythagoras, exprs, env=None,
             polys, total = [], 0
             for e in exprs:
                 polys.append(ring.to_poly(e, env, memo, reduce=True, max_terms=max_terms,
-                                          atoms=atoms))
+                                          atoms=atoms, peak=peak))
                 total += len(polys[-1])
+                if peak is not None and total > peak[0]:
+                    peak[0] = total
                 if max_terms is not None and total > max_terms:
                     raise TooLarge(f"the expanded form exceeds {max_terms} terms")
             return ring, polys

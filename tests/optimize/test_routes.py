@@ -454,10 +454,8 @@ def test_christoffel_symbols_of_m_are_every_methods_c(name):
 
 
 def test_c_closed_form_is_built_from_m(polar_models, monkeypatch):
-    """C's closed form differentiates an expansion of M; the derived C is never expanded.
-
-    C expands M itself (within C's budget), not taking M's route's expansion, so that
-    C's route does not depend on M's being built first or in the same process."""
+    """C's closed form differentiates an expansion of M; the derived C is never expanded,
+    and M is expanded once for M's route and C's (within the larger budget)."""
     import symdyn.optimize.route_builders as routes_module
     robot, models = polar_models
     expanded = []
@@ -466,6 +464,47 @@ def test_c_closed_form_is_built_from_m(polar_models, monkeypatch):
                         lambda inputs, outputs, *a, **kw: expanded.append(set(outputs))
                         or original(inputs, outputs, *a, **kw))
     candidates = route_candidates(robot, models, outputs=("M", "C"))
-    assert expanded == [{"M"}, {"M"}]
+    assert expanded == [{"M"}]
     closed = next(r for r in candidates["C"] if r.name.startswith("closed_form"))
     assert_program_equals(closed.program, models, ["C"], robot, states=2)
+    # C's route alone (another process, no M route) is the same route
+    alone = route_candidates(robot, models, outputs=("C",))["C"]
+    assert [(r.name, r.ops, r.note) for r in alone] == \
+        [(r.name, r.ops, r.note) for r in candidates["C"]]
+
+
+@pytest.mark.parametrize("name", ["twolink", "polar"])
+def test_shared_expansion_gives_each_budget_its_own_outcome(name):
+    """One expansion of M serves every budget: each get() is what expand_outputs with that
+    max_terms gives, the same polynomials or TooLarge with the same message, whatever
+    the order of the budgets and the budget the expansion was made with."""
+    from symdyn.dynamics.result import state_inputs as _inputs
+    from symdyn.optimize.closed_form import expand_outputs
+    from symdyn.optimize.rewrites import ANGLE_SUMS
+    from symdyn.optimize.route_builders import SharedExpansion
+    from symdyn.optimize.trigring import TooLarge
+    robot = _robot(name)
+    dyn = _derived(name, "lagrange")
+    inputs = _inputs(dyn)
+    peak = [0]
+    expand_outputs(inputs, {"M": dyn.M}, robot, peak=peak)
+    assert peak[0] > 2
+    budgets = [1, peak[0] - 1, peak[0], peak[0] + 5, None]
+
+    def direct(budget):
+        try:
+            return expand_outputs(inputs, {"M": dyn.M}, robot, max_terms=budget).polys["M"]
+        except TooLarge as exc:
+            return str(exc)
+
+    expected = {b: direct(b) for b in budgets}
+    assert isinstance(expected[peak[0] - 1], str) and not isinstance(expected[peak[0]], str)
+    for planned in ([], [1], [peak[0] - 1], [None], budgets):
+        for order in (budgets, budgets[::-1]):
+            shared = SharedExpansion(dyn, inputs, robot, ANGLE_SUMS, planned)
+            for budget in order:
+                try:
+                    got = shared.get(budget).polys["M"]
+                except TooLarge as exc:
+                    got = str(exc)
+                assert got == expected[budget], (planned, order, budget)
