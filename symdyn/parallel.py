@@ -25,9 +25,10 @@ from __future__ import annotations
 
 import multiprocessing
 import os
-from typing import Any, Callable, Mapping
+import pickle
+from typing import Any, Callable, Iterator, Mapping
 
-__all__ = ["JOBS_VARIABLE", "available_jobs", "run_tasks"]
+__all__ = ["JOBS_VARIABLE", "available_jobs", "run_tasks", "deferred", "DecodedOnAccess"]
 
 #: Environment variable that sets how many processes the route choice uses (1: none).
 JOBS_VARIABLE = "SYMDYN_JOBS"
@@ -88,3 +89,59 @@ def run_tasks(tasks: Mapping[str, Callable[[], Any]], jobs: int | None = None) -
             return {key: futures[key].get() for key in keys}
     finally:
         _pending = {}
+
+
+class _Pickled:
+    """A task's value carried as its pickle (see :func:`deferred`)."""
+
+    __slots__ = ("data",)
+
+    def __init__(self, value: Any):
+        self.data = pickle.dumps(value, protocol=pickle.HIGHEST_PROTOCOL)
+
+
+def deferred(value: Any) -> Any:
+    """*value*, to be returned by a task, decoded by the parent only when it is used.
+
+    A worker's result is unpickled in the parent as it arrives; for a large sympy
+    result (a derivation of a 7-joint arm: a second each) that the parent may never
+    look at, this wraps it in its pickle, which :class:`DecodedOnAccess` decodes on
+    first access. Outside a worker *value* is returned as it is.
+
+    Examples
+    --------
+    >>> deferred([1, 2])
+    [1, 2]
+    >>> done = run_tasks({"a": lambda: deferred("big"), "b": lambda: 2}, jobs=2)
+    >>> DecodedOnAccess({"a": done["a"]})["a"]
+    'big'
+    """
+    return _Pickled(value) if multiprocessing.parent_process() is not None else value
+
+
+class DecodedOnAccess(Mapping):
+    """A mapping whose :func:`deferred` values are decoded when first read."""
+
+    def __init__(self, values: Mapping[str, Any] | None = None):
+        self._values = dict(values or {})
+
+    def __getitem__(self, key: str) -> Any:
+        value = self._values[key]
+        if isinstance(value, _Pickled):
+            value = self._values[key] = pickle.loads(value.data)
+        return value
+
+    def __setitem__(self, key: str, value: Any) -> None:
+        self._values[key] = value
+
+    def __contains__(self, key: object) -> bool:     # without decoding
+        return key in self._values
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._values)
+
+    def __len__(self) -> int:
+        return len(self._values)
+
+    def __repr__(self) -> str:
+        return f"DecodedOnAccess({list(self._values)})"

@@ -15,11 +15,33 @@ import sys
 
 import pytest
 
-from symdyn.parallel import JOBS_VARIABLE, available_jobs, run_tasks
+from symdyn.parallel import JOBS_VARIABLE, DecodedOnAccess, available_jobs, deferred, run_tasks
 
 
 def _fails():
     raise ValueError("task failed on purpose")
+
+
+class _CountsUnpickling:
+    decoded = 0
+
+    def __init__(self, value):
+        self.value = value
+
+    def __setstate__(self, state):
+        type(self).decoded += 1
+        self.__dict__.update(state)
+
+
+def test_deferred_results_are_decoded_only_when_read():
+    done = run_tasks({"big": lambda: deferred(_CountsUnpickling([1, 2, 3])),
+                      "small": lambda: 7}, jobs=2)
+    assert _CountsUnpickling.decoded == 0          # carried here as its pickle
+    values = DecodedOnAccess(done)
+    assert "big" in values and len(values) == 2 and _CountsUnpickling.decoded == 0
+    assert values["big"].value == [1, 2, 3] and values["small"] == 7
+    assert values["big"] is values["big"] and _CountsUnpickling.decoded == 1
+    assert deferred("here") == "here"              # not in a worker: the value itself
 
 
 def test_run_tasks_returns_each_result_under_its_key_in_order():

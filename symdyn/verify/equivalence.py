@@ -31,7 +31,7 @@ from symdyn.program.form import Program
 from symdyn.robot.inertia import RELATIVE_TOLERANCE
 from symdyn.robot.loader import load_robot
 from symdyn.robot.spec import RobotSpec
-from symdyn.parallel import available_jobs, run_tasks
+from symdyn.parallel import DecodedOnAccess, available_jobs, deferred, run_tasks
 from symdyn.verify.derivatives import (
     DERIVATIVE_STATES,
     DERIVATIVE_STEPS,
@@ -130,7 +130,7 @@ class EquivalenceResult:
     comparisons: tuple[TermComparison, ...]
     properties: tuple[PropertyCheck, ...]
     times_s: dict = field(default_factory=dict)
-    dynamics: dict = field(default_factory=dict, repr=False, compare=False)
+    dynamics: Mapping = field(default_factory=dict, repr=False, compare=False)
 
     massless: tuple[int, ...] = ()   # 1-based links without mass, inertia or motor
     rounding: tuple[int, ...] = ()   # 1-based links whose inertia is negative at rounding level
@@ -375,7 +375,7 @@ def check_equivalence(robot: RobotSpec | str, methods: Sequence[str] = METHODS, 
     elif not symbolic:
         skipped_note = "switched off (--no-symbolic)"
     times: dict[str, float] = {}
-    models: dict[str, Dynamics] = dict(dynamics or {})
+    models = DecodedOnAccess(dynamics)
     n = robot.n
     samples = random_states(robot, states, seed)
 
@@ -394,29 +394,36 @@ def check_equivalence(robot: RobotSpec | str, methods: Sequence[str] = METHODS, 
     def evaluated(method: str):
         """Derive by *method* (unless given), compile for MPFR, evaluate every state
         (with *derivatives*, within the size rule, its τ's Jacobians too); the derivation
-        made (None if given), the values, the seconds of the check and the steps."""
+        made (None if given; decoded by the parent only if used), its seconds, the
+        values, the seconds of the check and the steps."""
         dyn = models[method] if method in models else derive(robot, method)
         start = time.perf_counter()
         function = HighPrecisionEvaluator(_checked_outputs(dyn), variables(dyn))
         with mpmath.workdps(digits):
             values = [split(function(state, digits)) for state in samples]
-        if derivatives is not None and len(function.steps) <= DERIVATIVE_STEPS:
+        # Above the size rule, the smallest method is differentiated all the same when
+        # no method is within it; Kane's nested form is the smallest on every arm
+        # measured, so its worker differentiates it beside the others instead of after.
+        if derivatives is not None and (len(function.steps) <= DERIVATIVE_STEPS
+                                        or method == "kane"):
             for value, jacobians in zip(values, jacobian_values(
                     dyn, variables(dyn), samples[:DERIVATIVE_STATES], digits)):
                 value.update(jacobians)
-        return ((dyn if method not in models else None), values, time.perf_counter() - start,
-                len(function.steps))
+        return (deferred(dyn) if method not in models else None, dyn.time_s, values,
+                time.perf_counter() - start, len(function.steps))
 
     # Each method is independent: derived, compiled and evaluated in a process of its own
-    # where there are cores (symdyn.parallel). Newton–Euler's is the longest on 6–7-joint
-    # arms (its nested expressions compile and evaluate slowest), so it goes first.
+    # where there are cores (symdyn.parallel), longest first. On 6–7-joint arms (one
+    # process, generic 7-joint arm): the derivative Programs 8 s, Kane's with its τ
+    # differentiated 7 s, Newton–Euler's 7 s (its nested expressions compile and
+    # evaluate slowest), Lagrange's 6 s; on two cores that pairs them 8 + 6 and 7 + 7.
     derived = [m for m in methods if m not in models]
     if derived:
         say(f"deriving by {', '.join(derived)}")
     say(f"compiling for high-precision evaluation and evaluating at {states} random states"
         + (f" ({available_jobs()} processes)" if available_jobs() > 1 else ""))
-    order = sorted(methods, key=lambda m: ("newton_euler", "lagrange", "kane").index(m)
-                   if m in ("newton_euler", "lagrange", "kane") else -1)
+    order = sorted(methods, key=lambda m: ("kane", "newton_euler", "lagrange").index(m)
+                   if m in ("kane", "newton_euler", "lagrange") else -1)
     tasks = {}
     if derivatives is not None:
         # the longest task on 6-7-joint arms (5-10 s in one process): it goes first
@@ -427,15 +434,15 @@ def check_equivalence(robot: RobotSpec | str, methods: Sequence[str] = METHODS, 
     programs, times_programs = done.pop("derivative programs", (None, None))
     # the checks' time, as when run one after the other: each method's compilation and
     # evaluation (not its derivation, timed apart), then the comparisons below
-    checked = sum(task[2] for task in done.values())
+    checked = sum(task[3] for task in done.values())
     start = time.perf_counter()
     results: dict[str, list[dict]] = {}
     for method in methods:
-        dyn, values, _, _ = done[method]
+        dyn, seconds, values, _, _ = done[method]
         if dyn is not None:
             models[method] = dyn
         results[method] = values
-        times[method] = models[method].time_s
+        times[method] = seconds
     if programs is not None:
         times["derivative programs"] = times_programs
     with mpmath.workdps(digits):
@@ -491,15 +498,16 @@ def check_equivalence(robot: RobotSpec | str, methods: Sequence[str] = METHODS, 
                 and skew <= tolerance, semidefinite=bool(singular)))
     compared, notes = (), []
     if programs is not None:
-        steps = {method: done[method][3] for method in methods}
-        references = [m for m in methods if "dtau_dq" in results[m][0]]
-        if not references:          # none within the size rule: the smallest, here
+        steps = {method: done[method][4] for method in methods}
+        references = [m for m in methods if steps[m] <= DERIVATIVE_STEPS]
+        if not references:          # none within the size rule: the smallest
             smallest = min(methods, key=lambda m: steps[m])
-            say(f"differentiating the {smallest} tau")
-            for value, jacobians in zip(results[smallest], jacobian_values(
-                    models[smallest], variables(models[smallest]),
-                    samples[:DERIVATIVE_STATES], digits)):
-                value.update(jacobians)
+            if "dtau_dq" not in results[smallest][0]:
+                say(f"differentiating the {smallest} tau")
+                for value, jacobians in zip(results[smallest], jacobian_values(
+                        models[smallest], variables(models[smallest]),
+                        samples[:DERIVATIVE_STATES], digits)):
+                    value.update(jacobians)
             references = [smallest]
         skipped = [m for m in methods if m not in references]
         if skipped:
