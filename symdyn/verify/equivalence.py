@@ -403,14 +403,16 @@ def check_equivalence(robot: RobotSpec | str, methods: Sequence[str] = METHODS, 
             values = [split(function(state, digits)) for state in samples]
         # Above the size rule, the smallest method is differentiated all the same when
         # no method is within it; Kane's nested form is the smallest on every arm
-        # measured, so its worker differentiates it beside the others instead of after.
-        if derivatives is not None and (len(function.steps) <= DERIVATIVE_STEPS
-                                        or method == "kane"):
+        # measured, so its worker differentiates it beside the others instead of after
+        # (up to twice the rule: the cost of a wrong guess stays bounded).
+        steps = len(function.steps)
+        if derivatives is not None and (steps <= DERIVATIVE_STEPS or (
+                method == "kane" and steps <= 2 * DERIVATIVE_STEPS)):
             for value, jacobians in zip(values, jacobian_values(
                     dyn, variables(dyn), samples[:DERIVATIVE_STATES], digits)):
                 value.update(jacobians)
         return (deferred(dyn) if method not in models else None, dyn.time_s, values,
-                time.perf_counter() - start, len(function.steps))
+                time.perf_counter() - start, steps)
 
     # Each method is independent: derived, compiled and evaluated in a process of its own
     # where there are cores (symdyn.parallel), longest first. On 6–7-joint arms (one
