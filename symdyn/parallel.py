@@ -23,6 +23,7 @@ Examples
 
 from __future__ import annotations
 
+import io
 import multiprocessing
 import os
 import pickle
@@ -58,7 +59,7 @@ def available_jobs() -> int:
 
 
 def _run_pending(key: str):
-    return _pending[key]()
+    return _Pickled(_pending[key]())
 
 
 def run_tasks(tasks: Mapping[str, Callable[[], Any]], jobs: int | None = None) -> dict[str, Any]:
@@ -86,27 +87,65 @@ def run_tasks(tasks: Mapping[str, Callable[[], Any]], jobs: int | None = None) -
     try:
         with multiprocessing.get_context("fork").Pool(min(jobs, len(keys))) as pool:
             futures = {key: pool.apply_async(_run_pending, (key,)) for key in keys}
-            return {key: futures[key].get() for key in keys}
+            return {key: futures[key].get().value() for key in keys}
     finally:
         _pending = {}
 
 
+def _sum(args, commutative):
+    import sympy
+    return sympy.Add._from_args(args, commutative)
+
+
+def _product(args, commutative):
+    import sympy
+    return sympy.Mul._from_args(args, commutative)
+
+
+def _power(base, exponent):
+    import sympy
+    return sympy.Pow(base, exponent, evaluate=False)
+
+
+def _dispatch_table() -> dict:
+    """The pickling of sympy's sums, products and powers as their arguments, rebuilt
+    without evaluating again. A task's sympy results are canonical already, so the
+    rebuilt objects are the very expressions the task made; sympy's own pickling calls
+    ``Add(*args)``, whose sorting and flattening took 1.0–1.3 s of the parent's time per
+    derivation of a 7-joint arm (0.1–0.2 s this way)."""
+    import copyreg
+
+    import sympy
+    table = copyreg.dispatch_table.copy()
+    table[sympy.Add] = lambda e: (_sum, (e.args, e.is_commutative))
+    table[sympy.Mul] = lambda e: (_product, (e.args, e.is_commutative))
+    table[sympy.Pow] = lambda e: (_power, e.args)
+    return table
+
+
 class _Pickled:
-    """A task's value carried as its pickle (see :func:`deferred`)."""
+    """A task's value carried as its pickle (see :func:`deferred`, :func:`_dispatch_table`)."""
 
     __slots__ = ("data",)
 
     def __init__(self, value: Any):
-        self.data = pickle.dumps(value, protocol=pickle.HIGHEST_PROTOCOL)
+        buffer = io.BytesIO()
+        pickler = pickle.Pickler(buffer, protocol=pickle.HIGHEST_PROTOCOL)
+        pickler.dispatch_table = _dispatch_table()
+        pickler.dump(value)
+        self.data = buffer.getvalue()
+
+    def value(self) -> Any:
+        return pickle.loads(self.data)
 
 
 def deferred(value: Any) -> Any:
     """*value*, to be returned by a task, decoded by the parent only when it is used.
 
-    A worker's result is unpickled in the parent as it arrives; for a large sympy
-    result (a derivation of a 7-joint arm: a second each) that the parent may never
-    look at, this wraps it in its pickle, which :class:`DecodedOnAccess` decodes on
-    first access. Outside a worker *value* is returned as it is.
+    :func:`run_tasks` decodes every result in the parent when it gathers them; for a
+    large sympy result the parent may never look at (a derivation of a 7-joint arm),
+    this keeps it as its pickle, which :class:`DecodedOnAccess` decodes on first
+    access. Outside a worker *value* is returned as it is.
 
     Examples
     --------
@@ -128,7 +167,7 @@ class DecodedOnAccess(Mapping):
     def __getitem__(self, key: str) -> Any:
         value = self._values[key]
         if isinstance(value, _Pickled):
-            value = self._values[key] = pickle.loads(value.data)
+            value = self._values[key] = value.value()
         return value
 
     def __setitem__(self, key: str, value: Any) -> None:

@@ -44,6 +44,27 @@ def test_deferred_results_are_decoded_only_when_read():
     assert deferred("here") == "here"              # not in a worker: the value itself
 
 
+def test_sympy_results_come_back_as_the_very_expressions_the_task_made():
+    """Sums, products and powers cross back rebuilt from their arguments, not evaluated
+    again: an unevaluated product stays one, and a derivation (Piecewise friction,
+    motors, shared subexpressions) is the same tree as in the worker."""
+    import sympy as sp
+
+    from symdyn.methods import derive
+    from symdyn.robot.loader import load_robot
+    x, y = sp.symbols("x y")
+    unevaluated = sp.Mul(2, sp.Add(x, y), evaluate=False)
+    robot = load_robot("twolink")
+    here = derive(robot, "lagrange")
+    done = run_tasks({"expr": lambda: unevaluated, "dyn": lambda: derive(robot, "lagrange"),
+                      "pid": lambda: os.getpid()}, jobs=2)
+    assert done["pid"] != os.getpid()
+    assert sp.srepr(done["expr"]) == sp.srepr(unevaluated) != sp.srepr(2 * (x + y))
+    for name, matrix in here.terms().items():
+        assert [sp.srepr(e) for e in done["dyn"].terms()[name]] == \
+            [sp.srepr(e) for e in matrix], name
+
+
 def test_run_tasks_returns_each_result_under_its_key_in_order():
     tasks = {"b": lambda: [os.getpid()], "a": lambda: sum(range(10)), "c": lambda: "c"}
     parallel = run_tasks(tasks, jobs=2)
