@@ -286,6 +286,10 @@ def emit(dyn: Dynamics, target: str = "c", out: str | Path | None = None, *,
     return write_emission(emission, target, out, progress=progress)
 
 
+#: The order the printing tasks of :func:`write_emission` are handed to the workers.
+PRINTING_ORDER = ("c", "jax", "report", "casadi", "numpy")
+
+
 def write_emission(emission: Emission, target: str = "all", out: str | Path | None = None,
                    *, progress: Callable[[str], None] | None = None) -> list[Path]:
     """Print *emission* for *target* and write it with its report (see :func:`emit`)."""
@@ -299,9 +303,15 @@ def write_emission(emission: Emission, target: str = "all", out: str | Path | No
     # made beside the printing, on another core where there is one (symdyn.parallel),
     # from the file names the targets write; the texts do not depend on where.
     names = [f for t in targets for f in target_files(t, dyn.robot.name)]
-    done = run_tasks({"report": lambda: report_data(emission, names),
-                      **{t: lambda t=t: render_target(t, dyn.robot, functions, dyn.params)
-                         for t in targets}})
+    tasks = {"report": lambda: report_data(emission, names),
+             **{t: lambda t=t: render_target(t, dyn.robot, functions, dyn.params)
+                for t in targets}}
+    # Longest first, as the workers take them (generic 7-joint arm, one process: C 5.2 s,
+    # JAX 2.1 s, the report 2.2 s, CasADi 1.5 s, numpy 1.4 s): on two cores C runs
+    # beside the other four.
+    order = sorted(tasks, key=lambda k: PRINTING_ORDER.index(k) if k in PRINTING_ORDER
+                   else len(PRINTING_ORDER))
+    done = run_tasks({key: tasks[key] for key in order})
     report = done.pop("report")
     files = {name: text for t in targets for name, text in done[t].items()}
     if sorted(files) != sorted(names):
