@@ -9,6 +9,11 @@ Every task is a pure function of the spec, so the files written are the same
 whatever the number of processes (a test generates with one and with two and
 compares the bytes); only the wall time changes.
 
+A task's result comes back as its pickle, with sympy's sums, products and powers
+rebuilt from their arguments rather than evaluated again: the parent gets the very
+expressions the task made, in a tenth of the time sympy's own pickling takes to sort
+them again. :func:`deferred` keeps a result encoded until it is read.
+
 The number of processes is :func:`available_jobs`: the ``SYMDYN_JOBS`` environment
 variable if set, else the CPUs this process may run on. Where ``fork`` is not
 available (Windows, macOS's default) the tasks run one after the other.
