@@ -29,7 +29,7 @@ import symengine as se  # noqa: F401 (the doctests)
 
 from symdyn.dynamics.signatures import FUNCTION_INPUTS
 from symdyn.program.conversion import to_symengine
-from symdyn.program.walk import deep_recursion
+from symdyn.program.tape import Tape
 
 __all__ = ["NumericDynamics", "NumpyEvaluator"]
 
@@ -57,49 +57,26 @@ class NumpyEvaluator:
     """
 
     def __init__(self, args, exprs):
-        # Each distinct node becomes one step (symengine nodes are compared by
-        # structure, so equal subtrees are one step): the derivations hand out
-        # shared DAGs already, on which a CSE pass costs more than it finds.
-        self.n_args = len(args)
+        # Each distinct node becomes one step (symdyn.program.tape): the derivations
+        # hand out shared DAGs already, on which a CSE pass costs more than it finds.
+        tape = Tape(args, exprs)
+        self.n_args = tape.n_args
+        self.outputs = tape.outputs
         self.steps: list[tuple] = []
-        self.slots: dict = {a: k for k, a in enumerate(args)}
-        with deep_recursion():
-            self.outputs = [self._emit(e) for e in exprs]
-
-    def _emit(self, node) -> int:
-        got = self.slots.get(node)
-        if got is not None:
-            return got
-        kind = type(node).__name__
-        if kind in ("BooleanTrue", "BooleanFalse"):
-            step = ("const", float(kind == "BooleanTrue"), ())
-        elif not node.args:
-            if kind in ("Symbol", "Dummy"):
-                raise TypeError(f"{node} is no argument of the function")
-            step = ("const", float(node), ())
-        else:
-            ids = tuple(self._emit(a) for a in node.args)
-            # a constant subexpression (cos(3/10), sqrt(2) …) is folded; its parts are
-            # known constant from their steps, without walking the subtree again
-            if all(self._is_constant(i) for i in ids):
-                step = ("const", float(node), ())
-            elif kind in ("Add", "Mul", "Pow"):
-                step = (kind, None, ids)
-            elif kind in _CALLS:
-                step = ("call", _CALLS[kind], ids[:1])
-            elif kind in _RELATIONS:
-                step = ("call2", _RELATIONS[kind], ids)
-            elif kind == "Piecewise":
-                step = ("Piecewise", None, ids)
+        for step in tape.steps:
+            if step.kind == "const":
+                kind = step.name
+                value = float(kind == "BooleanTrue") if kind in ("BooleanTrue", "BooleanFalse") \
+                    else float(step.node)
+                self.steps.append(("const", value, ()))
+            elif step.kind in ("Add", "Mul", "Pow", "Piecewise"):
+                self.steps.append((step.kind, None, step.arguments))
+            elif step.name in _CALLS:
+                self.steps.append(("call", _CALLS[step.name], step.arguments[:1]))
+            elif step.name in _RELATIONS:
+                self.steps.append(("call2", _RELATIONS[step.name], step.arguments))
             else:
-                raise TypeError(f"cannot evaluate a {kind} numerically")
-        self.steps.append(step)
-        index = self.n_args + len(self.steps) - 1
-        self.slots[node] = index
-        return index
-
-    def _is_constant(self, index: int) -> bool:
-        return index >= self.n_args and self.steps[index - self.n_args][0] == "const"
+                raise TypeError(f"cannot evaluate a {step.name} numerically")
 
     def __call__(self, values: np.ndarray) -> np.ndarray:
         """*values* of shape (states, args) → outputs of shape (states, outputs)."""

@@ -17,14 +17,15 @@ references made from each method's derivation alone:
 The differences are relative to the largest entry (floor 1) at each state, as the
 other comparisons of the check, within the same tolerance.
 
-The cost is the common-subexpression elimination of the differentiated τ, which grows
-much faster than the method's own evaluation program: on the Puma 560 it takes 0.03 s
-(Kane), 0.15 s (Newton–Euler) and 2.5 s (Lagrange), on the generic 6-joint arm of
-``benchmarks/generic_arms.py`` 2.5 s, 74 s and 37 s (measured on a loaded 2-core
-machine). So a size rule, :data:`DERIVATIVE_STEPS`, decides which methods are
-differentiated: those whose evaluation program (the CSE of M, C·qd, G, τ, Ṁ, C) has at
-most that many steps, and always at least the smallest; the others are named in the
-report as not compared. The Programs are built
+The cost is differentiating τ (symengine ``diff``) and evaluating the result, which grows
+much faster than the method's own evaluation where τ is expanded: differentiating and
+evaluating τ at five states takes 0.1–0.2 s for Kane's and Newton–Euler's nested τ on the
+Puma 560 and 1.0–1.4 s on the generic 7-joint arm of ``benchmarks/generic_arms.py``, but
+Lagrange's expanded τ takes 1.2 s on the Puma 560, 4.9 s on the generic 6-joint arm and
+12.7 s on the 7-joint one. So a size rule, :data:`DERIVATIVE_STEPS`, decides which
+methods are differentiated: those whose τ has at most that many distinct operations
+(steps of its tape, :mod:`symdyn.program.tape`), and always at least the smallest; the
+others are named in the report as not compared. The Programs are built
 above this layer (:func:`symdyn.codegen.emission.derivative_functions`, the quick
 build's construction) and handed in; this module only evaluates them.
 """
@@ -47,11 +48,14 @@ __all__ = ['DerivativeComparison', 'DERIVATIVE_OUTPUTS', 'DERIVATIVE_STEPS', 'DE
            'symbolic_jacobians', 'jacobian_values', 'compare_derivatives']
 
 
-#: Largest evaluation program (CSE steps of a method's checked outputs) whose τ is
-#: differentiated for the references: the Puma 560's three methods have 915–2118 steps
-#: (differentiated in at most 2.5 s), the generic 6-joint arm's Kane 2048 (2.5 s), its
-#: Lagrange 3803 (37 s) and Newton–Euler 4029 (74 s).
-DERIVATIVE_STEPS = 2500
+#: Largest τ (non-constant steps of its tape) that is differentiated for the references.
+#: Measured (τ's steps, then seconds to differentiate it and evaluate the result at the
+#: five states): Kane's and Newton–Euler's τ have 680–3575 steps on the Puma 560, UR5e,
+#: iiwa14, Panda and the generic 6- and 7-joint arms (0.1–1.4 s); Lagrange's 3956 on the
+#: Puma 560 (1.2 s), 3821 on the UR5e (1.3 s), 8540 on the generic 6-joint arm (4.9 s),
+#: 11430 on the iiwa14 (6.1 s), 14501 on the generic 7-joint arm (12.7 s) and 18148 on
+#: the Panda (9.8 s).
+DERIVATIVE_STEPS = 5000
 
 #: How many of the check's random states the derivatives are compared at (the first
 #: ones): a wrong derivative Program differs at any generic state, and evaluating the

@@ -401,11 +401,12 @@ def check_equivalence(robot: RobotSpec | str, methods: Sequence[str] = METHODS, 
         function = HighPrecisionEvaluator(_checked_outputs(dyn), variables(dyn))
         with mpmath.workdps(digits):
             values = [split(function(state, digits)) for state in samples]
-        # Above the size rule, the smallest method is differentiated all the same when
-        # no method is within it; Kane's nested form is the smallest on every arm
-        # measured, so its worker differentiates it beside the others instead of after
-        # (up to twice the rule: the cost of a wrong guess stays bounded).
-        steps = len(function.steps)
+        # The size rule reads the steps of τ alone (positions after M, C·qd and G).
+        # Above it, the smallest method is differentiated all the same when no method
+        # is within it; Kane's or Newton–Euler's nested form is the smallest on every
+        # arm measured, so Kane's worker differentiates its τ beside the others instead
+        # of after (up to twice the rule: the cost of a wrong guess stays bounded).
+        steps = function.needed(range(n * n + 2 * n, n * n + 3 * n))
         if derivatives is not None and (steps <= DERIVATIVE_STEPS or (
                 method == "kane" and steps <= 2 * DERIVATIVE_STEPS)):
             for value, jacobians in zip(values, jacobian_values(
@@ -416,9 +417,9 @@ def check_equivalence(robot: RobotSpec | str, methods: Sequence[str] = METHODS, 
 
     # Each method is independent: derived, compiled and evaluated in a process of its own
     # where there are cores (symdyn.parallel), longest first. On 6–7-joint arms (one
-    # process, generic 7-joint arm): the derivative Programs 8 s, Kane's with its τ
-    # differentiated 7 s, Newton–Euler's 7 s (its nested expressions compile and
-    # evaluate slowest), Lagrange's 6 s; on two cores that pairs them 8 + 6 and 7 + 7.
+    # process, generic 7-joint arm): the derivative Programs 7-8 s, Kane's with its τ
+    # differentiated 5.4 s, Newton–Euler's with its τ differentiated 4.9 s, Lagrange's
+    # 3.7 s; on two cores that pairs them 8 + 3.7 and 5.4 + 4.9.
     derived = [m for m in methods if m not in models]
     if derived:
         say(f"deriving by {', '.join(derived)}")
@@ -513,10 +514,10 @@ def check_equivalence(robot: RobotSpec | str, methods: Sequence[str] = METHODS, 
             references = [smallest]
         skipped = [m for m in methods if m not in references]
         if skipped:
-            notes.append(", ".join(f"{m} ({steps[m]} steps)" for m in skipped)
-                         + f", not differentiated: evaluation programs above the "
-                         f"{DERIVATIVE_STEPS} steps of the size rule (their differentiated "
-                         "tau would take minutes)")
+            notes.append(", ".join(f"{m} (tau of {steps[m]} steps)" for m in skipped)
+                         + f", not differentiated: tau above the {DERIVATIVE_STEPS} "
+                         "steps of the size rule (differentiating it costs more than "
+                         "the rest of the check)")
         say("comparing the emitted derivatives with the symbolic derivatives of "
             + ", ".join(references))
         if any(p.semidefinite for p in properties):
