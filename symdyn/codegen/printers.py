@@ -44,7 +44,7 @@ import sympy as sp
 from sympy.printing.c import C99CodePrinter
 from sympy.printing.numpy import JaxPrinter as SympyJaxPrinter
 from sympy.printing.numpy import NumPyPrinter
-from sympy.printing.precedence import PRECEDENCE
+from sympy.printing.precedence import PRECEDENCE, precedence
 from sympy.printing.pycode import PythonCodePrinter
 
 from symdyn.errors import CodegenError
@@ -87,6 +87,10 @@ def float_literal(value) -> str:
 
 
 
+_MUL = PRECEDENCE["Mul"]
+_ADD = PRECEDENCE["Add"]
+
+
 # The parts of a printed sum or product that do not depend on the target or on the
 # names of the symbols, memoised: a function's statements are printed once per target
 # and the same constant subtrees (products of the sines and cosines of a URDF's
@@ -100,6 +104,40 @@ _MEMO_SIZE = 1 << 16
 def _constant_value(value: sp.Basic) -> float:
     """The double of a constant expression, by way of 30 significant digits."""
     return float(sp.N(value, 30))
+
+
+def _negative_number(value: sp.Number) -> bool:
+    """``bool(value.is_extended_negative)`` for a sympy number, read from its value.
+
+    sympy's assumption system deduces every fact of a number the first time one is asked
+    (about 0.1 ms), and the printers meet thousands of distinct numbers once each.
+    """
+    if isinstance(value, sp.Rational):
+        return value.p < 0
+    if isinstance(value, sp.Float):
+        return value._mpf_[0] == 1                          # the sign bit
+    return bool(value.is_extended_negative)
+
+
+def _extracts_minus(expr: sp.Basic) -> bool:
+    """``expr.could_extract_minus_sign()``, with the number tests of :func:`_negative_number`."""
+    if isinstance(expr, sp.Mul):
+        lead = expr.args[0]
+        # sympy: False where expr == -expr (zoo*x), else a negative leading number
+        return lead.is_Number and _negative_number(lead) and expr != -expr
+    if isinstance(expr, sp.Number):
+        return _negative_number(expr)
+    return expr.could_extract_minus_sign()
+
+
+def _precedence(item) -> int:
+    """sympy's ``precedence(item)``, with :func:`_extracts_minus` for a product."""
+    if type(item) is sp.Mul:
+        if any(hasattr(arg, "precedence") and isinstance(arg, sp.Function)
+               and arg.precedence < _MUL for arg in item.args):
+            return _MUL
+        return _ADD if _extracts_minus(item) else _MUL
+    return precedence(item)
 
 
 @lru_cache(maxsize=_MEMO_SIZE)
@@ -117,7 +155,7 @@ def _sum_parts(expr: sp.Add) -> tuple[tuple[sp.Expr, ...], sp.Expr]:
             constant += term                      # all number terms fold into one
     if len(terms) > 1:
         ordered = sp.Add(*terms, evaluate=False).as_ordered_terms()
-        lead = next((k for k, t in enumerate(ordered) if not t.could_extract_minus_sign()), 0)
+        lead = next((k for k, t in enumerate(ordered) if not _extracts_minus(t)), 0)
         terms = [ordered[lead]] + ordered[:lead] + ordered[lead + 1:]
     return tuple(terms), constant
 
@@ -131,12 +169,17 @@ def _product_parts(expr: sp.Mul) -> tuple[str, sp.Expr, tuple[sp.Expr, ...],
     for factor in expr.args:
         if not factor.free_symbols:
             constant *= factor                    # one literal for all constants
-        elif factor.is_Pow and factor.exp.is_Number and factor.exp.is_negative:
+        elif factor.is_Pow and (factor.exp.is_Rational or factor.exp.is_Float) \
+                and _negative_number(factor.exp):
             denominator.append(sp.Pow(factor.base, -factor.exp))
         else:
             numerator.append(factor)
     sign = ""
-    if constant.is_negative or (constant.is_number and sp.N(constant) < 0):
+    if constant.is_Rational or constant.is_Float:    # finite: sympy has no infinite Float
+        negative = _negative_number(constant)
+    else:
+        negative = constant.is_negative or (constant.is_number and sp.N(constant) < 0)
+    if negative:
         sign, constant = "-", -constant
     return sign, constant, tuple(numerator), tuple(denominator)
 
@@ -158,7 +201,6 @@ PYTHON_RESERVED = frozenset(
     "np numpy jnp jax ca casadi math abs float int len range "
     "q qd qdd tau params out M C G F h".split())
 
-_MUL = PRECEDENCE["Mul"]
 
 
 class ProgramPrinting:
@@ -231,19 +273,41 @@ class ProgramPrinting:
     _print_ComplexInfinity = _print_NaN
 
     # -------------------------------------------------------------- arithmetic
+    def parenthesize(self, item, level, strict=False):
+        # sympy's rule, with the precedence asked once and products' signs read directly
+        rank = _precedence(item)
+        if rank < level or (not strict and rank <= level):
+            return f"({self._print(item)})"
+        return self._print(item)
+
     def _factor(self, expr) -> str:
         return self.parenthesize(expr, _MUL)
 
     def _print_Add(self, expr):
         terms, constant = _sum_parts(expr)
         if len(terms) > 1:
-            text = super()._print_Add(sp.Add(*terms, evaluate=False), order="none")
+            text = self._joined_terms(terms)
         else:
             text = self._print(terms[0])
         if constant != 0:
             literal = self._constant(constant)
             text += f" - {literal[1:]}" if literal.startswith("-") else f" + {literal}"
         return text
+
+    def _joined_terms(self, terms) -> str:
+        # sympy's StrPrinter._print_Add of the terms in this order, with _precedence
+        parts = []
+        for term in terms:
+            text = self._print(term)
+            if text.startswith("-") and not term.is_Add:
+                sign, text = "-", text[1:]
+            else:
+                sign = "+"
+            if term.is_Add or _precedence(term) < _ADD:
+                text = f"({text})"
+            parts += [sign, text]
+        lead = parts.pop(0)
+        return ("" if lead == "+" else lead) + " ".join(parts)
 
     def _print_Mul(self, expr):
         sign, constant, numerator, denominator = _product_parts(expr)

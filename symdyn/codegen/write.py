@@ -306,9 +306,10 @@ def write_emission(emission: Emission, target: str = "all", out: str | Path | No
     tasks = {"report": lambda: report_data(emission, names),
              **{t: lambda t=t: render_target(t, dyn.robot, functions, dyn.params)
                 for t in targets}}
-    # Longest first, as the workers take them (generic 7-joint arm, one process: C 5.2 s,
-    # JAX 2.1 s, the report 2.2 s, CasADi 1.5 s, numpy 1.4 s): on two cores C runs
-    # beside the other four.
+    # Longest first, as the workers take them (generic 7-joint arm, one process: C 2.5 s,
+    # then JAX 0.7 s, the report 1.3 s, CasADi 1.3 s, numpy 1.1 s; the first target
+    # printed in a process also pays sympy's first look at every expression, about 2 s):
+    # on two cores C and JAX start together.
     order = sorted(tasks, key=lambda k: PRINTING_ORDER.index(k) if k in PRINTING_ORDER
                    else len(PRINTING_ORDER))
     done = run_tasks({key: tasks[key] for key in order})
