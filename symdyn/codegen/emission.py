@@ -565,17 +565,19 @@ def cheapest_emission(robot, models: Mapping[str, Dynamics] | None = None, *,
 
     def tau_group():
         # tau's derivatives follow tau's route: differentiated here, where it is chosen
-        part = route_candidates(spec, models, outputs=("tau", "G"), built=built)
+        part = route_candidates(spec, models, outputs=("tau",), built=built)
         return part, tau_derivatives_route(cheapest_route(part["tau"]).program)
 
     # M and C in one task: C's closed form expands M as M's does (each within its own
-    # budget), so the two are best kept in one process; G beside tau and its derivatives,
-    # which balances the two (generic 7-joint arm, one process: M and C 6.0 s, tau and its
-    # derivatives 4.4 s, G 0.9 s, F nothing).
+    # budget), so the two are best kept in one process. G last, to whichever worker is
+    # free first: M and C take longer than tau and its derivatives on some arms (generic
+    # 7-joint arm, one process: 6.0 s against 4.4 s) and shorter on others (the CAD
+    # URDF: 2.8 s against 5.5 s); G takes 0.9 s, F nothing.
     parts = run_tasks({"M C F": lambda: route_candidates(
-        spec, models, outputs=("M", "C", "F"), built=built), "tau G": tau_group}, jobs)
-    derivatives = parts["tau G"][1]
-    found = {**parts["M C F"], **parts["tau G"][0]}
+        spec, models, outputs=("M", "C", "F"), built=built), "tau": tau_group,
+        "G": lambda: route_candidates(spec, models, outputs=("G",), built=built)}, jobs)
+    derivatives = parts["tau"][1]
+    found = {**parts["M C F"], **parts["tau"][0], **parts["G"]}
     # the kinematic functions have only their recursions (no derivation gives them)
     found.update({output: built[output] for output in KINEMATIC_FUNCTIONS})
     candidates = {output: found[output] for output in emitted}
