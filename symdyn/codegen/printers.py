@@ -37,16 +37,16 @@ Examples
 from __future__ import annotations
 
 import math
-from functools import lru_cache
 from typing import Mapping
 
 import sympy as sp
 from sympy.printing.c import C99CodePrinter
 from sympy.printing.numpy import JaxPrinter as SympyJaxPrinter
 from sympy.printing.numpy import NumPyPrinter
-from sympy.printing.precedence import PRECEDENCE, precedence
 from sympy.printing.pycode import PythonCodePrinter
 
+from symdyn.codegen.printed_parts import (ADD_PRECEDENCE, MUL_PRECEDENCE, constant_value,
+                                           product_parts, product_precedence, sum_parts)
 from symdyn.errors import CodegenError
 from symdyn.program.nodes import FUNCTION_NAMES
 from symdyn.program.opcount import addition_chain
@@ -71,7 +71,7 @@ def float_literal(value) -> str:
     if isinstance(value, sp.Rational):
         number = int(value.p) / int(value.q)          # correctly rounded
     elif isinstance(value, sp.Basic):
-        number = _constant_value(value)
+        number = constant_value(value)
     else:
         number = float(value)
     if not math.isfinite(number):
@@ -85,103 +85,6 @@ def float_literal(value) -> str:
         raise CodegenError(f"cannot print {number!r} exactly")
     return text
 
-
-
-_MUL = PRECEDENCE["Mul"]
-_ADD = PRECEDENCE["Add"]
-
-
-# The parts of a printed sum or product that do not depend on the target or on the
-# names of the symbols, memoised: a function's statements are printed once per target
-# and the same constant subtrees (products of the sines and cosines of a URDF's
-# decimal rotations, each evaluated to 30 digits) recur thousands of times. Each is a
-# pure function of the expression, so the text printed is the same with or without
-# the memo; only the time changes.
-_MEMO_SIZE = 1 << 16
-
-
-@lru_cache(maxsize=_MEMO_SIZE)
-def _constant_value(value: sp.Basic) -> float:
-    """The double of a constant expression, by way of 30 significant digits."""
-    return float(sp.N(value, 30))
-
-
-def _negative_number(value: sp.Number) -> bool:
-    """``bool(value.is_extended_negative)`` for a sympy number, read from its value.
-
-    sympy's assumption system deduces every fact of a number the first time one is asked
-    (about 0.1 ms), and the printers meet thousands of distinct numbers once each.
-    """
-    if isinstance(value, sp.Rational):
-        return value.p < 0
-    if isinstance(value, sp.Float):
-        return value._mpf_[0] == 1                          # the sign bit
-    return bool(value.is_extended_negative)
-
-
-def _extracts_minus(expr: sp.Basic) -> bool:
-    """``expr.could_extract_minus_sign()``, with the number tests of :func:`_negative_number`."""
-    if isinstance(expr, sp.Mul):
-        lead = expr.args[0]
-        # sympy: False where expr == -expr (zoo*x), else a negative leading number
-        return lead.is_Number and _negative_number(lead) and expr != -expr
-    if isinstance(expr, sp.Number):
-        return _negative_number(expr)
-    return expr.could_extract_minus_sign()
-
-
-def _precedence(item) -> int:
-    """sympy's ``precedence(item)``, with :func:`_extracts_minus` for a product."""
-    if type(item) is sp.Mul:
-        if any(hasattr(arg, "precedence") and isinstance(arg, sp.Function)
-               and arg.precedence < _MUL for arg in item.args):
-            return _MUL
-        return _ADD if _extracts_minus(item) else _MUL
-    return precedence(item)
-
-
-@lru_cache(maxsize=_MEMO_SIZE)
-def _sum_parts(expr: sp.Add) -> tuple[tuple[sp.Expr, ...], sp.Expr]:
-    """The terms of *expr* with symbols, in printing order, and its number terms summed.
-
-    sympy's order, but led by a positive term where there is one: ``b - a``
-    rather than ``-a + b`` (in numpy a leading minus is one more array pass).
-    """
-    terms, constant = [], sp.S.Zero
-    for term in expr.args:
-        if term.free_symbols:
-            terms.append(term)
-        else:
-            constant += term                      # all number terms fold into one
-    if len(terms) > 1:
-        ordered = sp.Add(*terms, evaluate=False).as_ordered_terms()
-        lead = next((k for k, t in enumerate(ordered) if not _extracts_minus(t)), 0)
-        terms = [ordered[lead]] + ordered[:lead] + ordered[lead + 1:]
-    return tuple(terms), constant
-
-
-@lru_cache(maxsize=_MEMO_SIZE)
-def _product_parts(expr: sp.Mul) -> tuple[str, sp.Expr, tuple[sp.Expr, ...],
-                                          tuple[sp.Expr, ...]]:
-    """The sign, the positive constant factor, the numerator and the denominator of *expr*."""
-    constant = sp.S.One
-    numerator, denominator = [], []
-    for factor in expr.args:
-        if not factor.free_symbols:
-            constant *= factor                    # one literal for all constants
-        elif factor.is_Pow and (factor.exp.is_Rational or factor.exp.is_Float) \
-                and _negative_number(factor.exp):
-            denominator.append(sp.Pow(factor.base, -factor.exp))
-        else:
-            numerator.append(factor)
-    sign = ""
-    if constant.is_Rational or constant.is_Float:    # finite: sympy has no infinite Float
-        negative = _negative_number(constant)
-    else:
-        negative = constant.is_negative or (constant.is_number and sp.N(constant) < 0)
-    if negative:
-        sign, constant = "-", -constant
-    return sign, constant, tuple(numerator), tuple(denominator)
 
 
 #: Names a C temporary must not take (keywords, math.h, the generated functions' arguments).
@@ -275,16 +178,16 @@ class ProgramPrinting:
     # -------------------------------------------------------------- arithmetic
     def parenthesize(self, item, level, strict=False):
         # sympy's rule, with the precedence asked once and products' signs read directly
-        rank = _precedence(item)
+        rank = product_precedence(item)
         if rank < level or (not strict and rank <= level):
             return f"({self._print(item)})"
         return self._print(item)
 
     def _factor(self, expr) -> str:
-        return self.parenthesize(expr, _MUL)
+        return self.parenthesize(expr, MUL_PRECEDENCE)
 
     def _print_Add(self, expr):
-        terms, constant = _sum_parts(expr)
+        terms, constant = sum_parts(expr)
         if len(terms) > 1:
             text = self._joined_terms(terms)
         else:
@@ -295,7 +198,7 @@ class ProgramPrinting:
         return text
 
     def _joined_terms(self, terms) -> str:
-        # sympy's StrPrinter._print_Add of the terms in this order, with _precedence
+        # sympy's StrPrinter._print_Add of the terms in this order, with product_precedence
         parts = []
         for term in terms:
             text = self._print(term)
@@ -303,14 +206,14 @@ class ProgramPrinting:
                 sign, text = "-", text[1:]
             else:
                 sign = "+"
-            if term.is_Add or _precedence(term) < _ADD:
+            if term.is_Add or product_precedence(term) < ADD_PRECEDENCE:
                 text = f"({text})"
             parts += [sign, text]
         lead = parts.pop(0)
         return ("" if lead == "+" else lead) + " ".join(parts)
 
     def _print_Mul(self, expr):
-        sign, constant, numerator, denominator = _product_parts(expr)
+        sign, constant, numerator, denominator = product_parts(expr)
         parts = [] if constant == 1 else [self._constant(constant)]
         parts += [self._factor(f) for f in numerator]
         text = "*".join(parts) if parts else self._constant(1)
@@ -340,7 +243,7 @@ class ProgramPrinting:
         base, exp = expr.base, expr.exp
         if exp.is_Integer:
             k = int(exp)
-            text = self._chain(self.parenthesize(base, _MUL + 1), abs(k))
+            text = self._chain(self.parenthesize(base, MUL_PRECEDENCE + 1), abs(k))
             if k < 0:
                 return f"{self._constant(1)}/({text})" if abs(k) > 1 or not base.is_Symbol \
                     else f"{self._constant(1)}/{text}"
@@ -349,7 +252,7 @@ class ProgramPrinting:
             whole = abs(exp.p) // 2
             root = self._call("sqrt", [self._print(base)])
             text = root if not whole else \
-                f"{self._chain(self.parenthesize(base, _MUL + 1), whole)}*{root}"
+                f"{self._chain(self.parenthesize(base, MUL_PRECEDENCE + 1), whole)}*{root}"
             return f"{self._constant(1)}/({text})" if exp < 0 else text
         if exp.is_Rational and exp.q == 3 and abs(exp.p) == 1:
             root = self._call("cbrt", [self._print(base)])
