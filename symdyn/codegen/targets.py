@@ -44,7 +44,7 @@ from symdyn.program.opcount import OpCount, count_ops
 from symdyn.robot.expressions import IDENTIFIER
 
 __all__ = ["SIGNATURES", "TARGETS", "EmittedFunction", "prepare_functions", "render_target",
-           "render_targets",
+           "render_targets", "printed_function", "printing_tasks", "render_printed",
            "target_files"]
 
 #: name → input groups of its signature (params, when present, always comes last): the
@@ -356,8 +356,43 @@ def _groups(functions) -> list[dict]:
     return [{"name": name, "size": size} for name, size in groups.items()]
 
 
+def _slot(group: str, k: int) -> str:
+    return f"{group}[{k}]"
+
+
+#: Per target: the printer, the names a local must not take, the prefix of its locals,
+#: whether sines and cosines of one angle are printed as one ``sincos`` call, and the
+#: templates of its files (file name with ``NAME`` for the robot's).
+_TARGETS = {
+    "c": (CPrinter, C_RESERVED, "NAME_", True,
+          {"NAME.h": "c/NAME.h.j2", "NAME.c": "c/NAME.c.j2"}),
+    "numpy": (NumpyPrinter, PYTHON_RESERVED, "_", False,
+              {"NAME_numpy.py": "numpy/NAME_numpy.py.j2"}),
+    "casadi": (CasadiPrinter, PYTHON_RESERVED, "_", False,
+               {"NAME_casadi.py": "casadi/NAME_casadi.py.j2"}),
+    "jax": (JaxPrinter, PYTHON_RESERVED, "_", False, {"NAME_jax.py": "jax/NAME_jax.py.j2"}),
+}
+
+
+def _configuration(target: str):
+    try:
+        return _TARGETS[target]
+    except KeyError:
+        raise CodegenError(f"unknown target {target!r}; choose one of "
+                           f"{', '.join(TARGETS)} or all") from None
+
+
+def printed_function(target: str, robot, function: EmittedFunction) -> dict:
+    """What the templates of *target* lay out for one function: its statements and
+    results printed, its signature (a pure function of the function and the robot's name).
+    """
+    printer, reserved, prefix, pair_trig, _ = _configuration(target)
+    return _function_data(function, printer, _slot, reserved,
+                          prefix.replace("NAME", robot.name), pair_trig)
+
+
 def render_target(target: str, robot, functions: list[EmittedFunction],
-                  params) -> dict[str, str]:
+                  params, printed: list[dict] | None = None) -> dict[str, str]:
     """File name → text of one target's files.
 
     Parameters
@@ -367,32 +402,52 @@ def render_target(target: str, robot, functions: list[EmittedFunction],
     functions : list of EmittedFunction
     params : sequence of sympy.Symbol
         The model's free parameters (``dyn.params`` order).
+    printed : list of dict, optional
+        :func:`printed_function` of each function for this target, if printed already
+        (by :func:`printing_tasks`).
     """
+    templates = _configuration(target)[4]
     context = _context(robot, functions, params)
-    name = robot.name
-    if target == "c":
-        slot = lambda group, k: f"{group}[{k}]"  # noqa: E731
-        reserved = C_RESERVED
-        context["functions"] = [_function_data(f, CPrinter, slot, reserved, f"{name}_", True)
-                                for f in functions]
-        return {f"{name}.h": render("c/NAME.h.j2", **context),
-                f"{name}.c": render("c/NAME.c.j2", **context)}
-    if target == "numpy":
-        slot = lambda group, k: f"{group}[{k}]"  # noqa: E731
-        context["functions"] = [_function_data(f, NumpyPrinter, slot, PYTHON_RESERVED, "_",
-                                               False) for f in functions]
-        return {f"{name}_numpy.py": render("numpy/NAME_numpy.py.j2", **context)}
-    if target == "casadi":
-        slot = lambda group, k: f"{group}[{k}]"  # noqa: E731
-        context["functions"] = [_function_data(f, CasadiPrinter, slot, PYTHON_RESERVED, "_",
-                                               False) for f in functions]
-        return {f"{name}_casadi.py": render("casadi/NAME_casadi.py.j2", **context)}
-    if target == "jax":
-        slot = lambda group, k: f"{group}[{k}]"  # noqa: E731
-        context["functions"] = [_function_data(f, JaxPrinter, slot, PYTHON_RESERVED, "_",
-                                               False) for f in functions]
-        return {f"{name}_jax.py": render("jax/NAME_jax.py.j2", **context)}
-    raise CodegenError(f"unknown target {target!r}; choose one of {', '.join(TARGETS)} or all")
+    context["functions"] = list(printed) if printed is not None else \
+        [printed_function(target, robot, f) for f in functions]
+    return {file.replace("NAME", robot.name): render(template, **context)
+            for file, template in templates.items()}
+
+
+def printing_tasks(targets, robot, functions: list[EmittedFunction]
+                   ) -> dict[str, Callable[[], dict]]:
+    """Tasks that print every function for every target, for :func:`symdyn.parallel.run_tasks`;
+    :func:`render_printed` lays their results out as files.
+
+    A task prints a group of functions for all the targets: the first target printed in
+    a process pays sympy's first look at every expression (about half the printing), and
+    the targets then share it. The derivatives and tau, which they contain, are one group
+    (the longest, first); the other functions the other.
+    """
+    for target in targets:
+        _configuration(target)
+    derivatives = [k for k, f in enumerate(functions)
+                   if f.name.endswith("_derivatives") or f.name == "tau"]
+    groups = [g for g in (derivatives, [k for k in range(len(functions))
+                                        if k not in derivatives]) if g]
+    return {f"print {','.join(functions[k].name for k in group)}":
+            lambda group=group: {k: {t: printed_function(t, robot, functions[k])
+                                     for t in targets} for k in group}
+            for group in groups}
+
+
+def render_printed(targets, robot, functions: list[EmittedFunction], params,
+                   done: Mapping[str, dict]) -> dict[str, str]:
+    """File name → text of every target's files, from the results of
+    :func:`printing_tasks` (*done*, by task name; other keys ignored)."""
+    printed: dict[int, dict] = {}
+    for key, value in done.items():
+        if key.startswith("print "):
+            printed.update(value)
+    return {name: text for target in targets
+            for name, text in render_target(target, robot, functions, params,
+                                            [printed[k][target] for k in
+                                             range(len(functions))]).items()}
 
 
 def target_files(target: str, name: str) -> tuple[str, ...]:
@@ -404,10 +459,8 @@ def target_files(target: str, name: str) -> tuple[str, ...]:
 def render_targets(targets, robot, functions: list[EmittedFunction], params) -> dict[str, str]:
     """File name → text of the files of every target in *targets*, in that order.
 
-    The targets print independently, on several cores where there are
-    (:func:`symdyn.parallel.run_tasks`); the files are the same either way.
+    The functions print in groups (:func:`printing_tasks`), on several cores where there
+    are (:func:`symdyn.parallel.run_tasks`); the files are the same either way.
     """
-    printed = run_tasks({target: lambda target=target: render_target(target, robot, functions,
-                                                                      params)
-                         for target in targets})
-    return {name: text for target in targets for name, text in printed[target].items()}
+    return render_printed(targets, robot, functions, params,
+                          run_tasks(printing_tasks(targets, robot, functions)))

@@ -8,9 +8,10 @@ The pipeline is
    :func:`generate`, :func:`~symdyn.codegen.emission.method_emission` for :func:`emit`).
 2. :func:`symdyn.codegen.targets.prepare_functions` — the functions and their
    operation counts, as printed.
-3. :func:`symdyn.codegen.targets.render_target` — printers
-   (:mod:`symdyn.codegen.printers`) print the expressions, jinja2 templates lay
-   them out.
+3. :func:`symdyn.codegen.targets.printing_tasks` and
+   :func:`~symdyn.codegen.targets.render_printed` — printers
+   (:mod:`symdyn.codegen.printers`) print the expressions, in groups of functions on
+   several cores, and jinja2 templates lay them out.
 4. :func:`write_directory` — everything is written into a temporary directory
    beside the destination and moved into place only when all of it succeeded.
 
@@ -47,7 +48,8 @@ from symdyn.codegen.targets import (
     SIGNATURES,
     TARGETS,
     prepare_functions,
-    render_target,
+    printing_tasks,
+    render_printed,
     target_files,
 )
 from symdyn.dynamics.result import Dynamics
@@ -286,10 +288,6 @@ def emit(dyn: Dynamics, target: str = "c", out: str | Path | None = None, *,
     return write_emission(emission, target, out, progress=progress)
 
 
-#: The order the printing tasks of :func:`write_emission` are handed to the workers.
-PRINTING_ORDER = ("c", "jax", "report", "casadi", "numpy")
-
-
 def write_emission(emission: Emission, target: str = "all", out: str | Path | None = None,
                    *, progress: Callable[[str], None] | None = None) -> list[Path]:
     """Print *emission* for *target* and write it with its report (see :func:`emit`)."""
@@ -303,18 +301,15 @@ def write_emission(emission: Emission, target: str = "all", out: str | Path | No
     # made beside the printing, on another core where there is one (symdyn.parallel),
     # from the file names the targets write; the texts do not depend on where.
     names = [f for t in targets for f in target_files(t, dyn.robot.name)]
-    tasks = {"report": lambda: report_data(emission, names),
-             **{t: lambda t=t: render_target(t, dyn.robot, functions, dyn.params)
-                for t in targets}}
-    # Longest first, as the workers take them (generic 7-joint arm, one process: C 2.5 s,
-    # then JAX 0.7 s, the report 1.3 s, CasADi 1.3 s, numpy 1.1 s; the first target
-    # printed in a process also pays sympy's first look at every expression, about 2 s):
-    # on two cores C and JAX start together.
-    order = sorted(tasks, key=lambda k: PRINTING_ORDER.index(k) if k in PRINTING_ORDER
-                   else len(PRINTING_ORDER))
-    done = run_tasks({key: tasks[key] for key in order})
+    # The functions print in two groups, each for every target (printing_tasks: the
+    # targets share sympy's first look at each expression); the report beside them.
+    # Longest first, as the workers take them (generic 7-joint arm: the derivatives and
+    # tau, then the other functions, then the report).
+    tasks = {**printing_tasks(targets, dyn.robot, functions),
+             "report": lambda: report_data(emission, names)}
+    done = run_tasks(tasks)
     report = done.pop("report")
-    files = {name: text for t in targets for name, text in done[t].items()}
+    files = render_printed(targets, dyn.robot, functions, dyn.params, done)
     if sorted(files) != sorted(names):
         raise CodegenError(f"the targets wrote {sorted(files)}, not {sorted(names)}")
     files["report.json"] = json.dumps(report, indent=2, ensure_ascii=False) + "\n"
