@@ -451,9 +451,14 @@ def render_printed(targets, robot, functions: list[EmittedFunction], params,
 
 
 def target_files(target: str, name: str) -> tuple[str, ...]:
-    """The file names *target* writes for robot *name*."""
-    return {"c": (f"{name}.h", f"{name}.c"), "numpy": (f"{name}_numpy.py",),
-            "casadi": (f"{name}_casadi.py",), "jax": (f"{name}_jax.py",)}[target]
+    """The file names *target* writes for robot *name*.
+
+    Examples
+    --------
+    >>> target_files("c", "puma560")
+    ('puma560.h', 'puma560.c')
+    """
+    return tuple(file.replace("NAME", name) for file in _configuration(target)[4])
 
 
 def render_targets(targets, robot, functions: list[EmittedFunction], params) -> dict[str, str]:
