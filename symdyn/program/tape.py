@@ -18,8 +18,8 @@ Examples
 >>> tape = Tape([x, y], [se.sin(x) * y + 1, se.sin(x) * y])
 >>> [(step.kind, step.arguments) for step in tape.steps]
 [('const', ()), ('call', (0,)), ('Mul', (1, 3)), ('Add', (2, 4))]
->>> tape.outputs, tape.operations
-([5, 4], 3)
+>>> tape.outputs
+[5, 4]
 """
 
 from __future__ import annotations
@@ -142,10 +142,3 @@ class Tape:
             seen.add(slot)
             pending.extend(self.steps[slot - self.n_args].arguments)
         return sum(not self.is_constant(slot) for slot in seen)
-
-    @property
-    def operations(self) -> int:
-        """Binary operations of one evaluation: an Add or Mul of k arguments is k − 1,
-        every other non-constant step one (the size of the tape, as a count)."""
-        return sum(len(s.arguments) - 1 if s.kind in ("Add", "Mul") else 1
-                   for s in self.steps if s.kind != "const")
