@@ -29,7 +29,7 @@ import symengine as se  # noqa: F401 (the doctests)
 
 from symdyn.dynamics.signatures import FUNCTION_INPUTS
 from symdyn.program.conversion import to_symengine
-from symdyn.program.tape import Tape
+from symdyn.program.tape import TRUTH_VALUES, Tape
 
 __all__ = ["NumericDynamics", "NumpyEvaluator"]
 
@@ -66,7 +66,7 @@ class NumpyEvaluator:
         for step in tape.steps:
             if step.kind == "const":
                 kind = step.name
-                value = float(kind == "BooleanTrue") if kind in ("BooleanTrue", "BooleanFalse") \
+                value = float(kind == "BooleanTrue") if kind in TRUTH_VALUES \
                     else float(step.node)
                 self.steps.append(("const", value, ()))
             elif step.kind in ("Add", "Mul", "Pow", "Piecewise"):

@@ -29,8 +29,11 @@ from typing import Any, Sequence
 
 from symdyn.program.walk import deep_recursion
 
-__all__ = ["Step", "Tape", "RELATIONS"]
+__all__ = ["Step", "Tape", "RELATIONS", "TRUTH_VALUES"]
 
+
+#: symengine's truth values, by class name (a Piecewise's decided conditions).
+TRUTH_VALUES = ("BooleanTrue", "BooleanFalse")
 
 #: symengine's relations, by class name (their truth values are kept as constants).
 RELATIONS = ("StrictLessThan", "LessThan", "Equality", "Unequality")
@@ -98,7 +101,7 @@ class Tape:
         if got is not None:
             return got
         kind = type(node).__name__
-        if not node.args or kind in ("BooleanTrue", "BooleanFalse"):
+        if not node.args or kind in TRUTH_VALUES:
             if kind in ("Symbol", "Dummy"):
                 raise TypeError(f"{node} is no argument of the function")
             step = Step("const", node, ())

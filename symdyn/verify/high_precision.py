@@ -18,7 +18,7 @@ import mpmath
 import sympy as sp
 
 from symdyn.program.conversion import to_symengine
-from symdyn.program.tape import Step, Tape
+from symdyn.program.tape import TRUTH_VALUES, Step, Tape
 
 __all__ = ['HighPrecisionEvaluator']
 
@@ -77,7 +77,7 @@ class HighPrecisionEvaluator:
         """What computes *step* from the values of its argument slots, at *bits* bits."""
         if step.kind == "const":
             node = step.node
-            if type(node).__name__ not in ("BooleanTrue", "BooleanFalse"):
+            if type(node).__name__ not in TRUTH_VALUES:
                 node = node.evalf(bits, real=True)
             return (lambda values, value=node: value), ()
         if step.kind == "Add":
@@ -99,8 +99,8 @@ class HighPrecisionEvaluator:
             value = function(*values)
             # a condition is already true or false; a function symengine keeps exact
             # at a number (none known, but cheap to guard) is evaluated
-            return value if value.is_Number or type(value).__name__ in (
-                "BooleanTrue", "BooleanFalse") else value.evalf(bits, real=True)
+            return value if value.is_Number or type(value).__name__ in TRUTH_VALUES \
+                else value.evalf(bits, real=True)
         return call, step.arguments
 
     def __call__(self, values: dict, digits: int = 30) -> list[mpmath.mpf]:
