@@ -57,6 +57,7 @@ sys.path.insert(0, str(ROOT / "tests"))          # the oracle adapters (tests/or
 sys.path.insert(0, str(ROOT))
 
 import symdyn  # noqa: E402
+from symdyn.codegen.render import template_root  # noqa: E402
 from symdyn.codegen.write import generate  # noqa: E402
 
 HARNESS_SOURCE = Path(__file__).resolve().parent / "pinocchio_harness.cpp"
@@ -81,9 +82,17 @@ HARNESS = r"""#define _GNU_SOURCE 1
 #include <time.h>
 #include "ROBOT.h"
 #define N ROBOT_N
-/* k sincos calls on the state's first k joint angles: what k sine-cosine pairs of a
-   generated function cost alone (benchmarks/table.py, "sincos alone") */
+SYMDYN_SINCOS_HELPER
+/* k sine-cosine pairs of the state's first k joint angles by the generated code's
+   symdyn_sincos: what k pairs of a generated function cost alone (benchmarks/table.py,
+   "sincos alone"); and by the C library's sincos, which it used before ("libm sincos") */
 static void sincos_first(const double *q, int k, double *out) {
+    double acc = 0, s, c;
+    int j;
+    for (j = 0; j < k; j++) { symdyn_sincos(q[j], &s, &c); acc += s * c; }
+    out[0] = acc;
+}
+static void libm_first(const double *q, int k, double *out) {
     double acc = 0, s, c;
     int j;
     for (j = 0; j < k; j++) { sincos(q[j], &s, &c); acc += s * c; }
@@ -126,6 +135,8 @@ int main(int argc, char **argv) {
         char label[32];
         snprintf(label, sizeof label, "sincos%ld", j);
         BENCH(label, sincos_first(&Q[i * N], (int)j, out));
+        snprintf(label, sizeof label, "libm%ld", j);
+        BENCH(label, libm_first(&Q[i * N], (int)j, out));
     }
     (void)sink;
     return 0;
@@ -172,7 +183,9 @@ def parse_times(text: str) -> dict[str, float]:
 def compile_c(code_dir: Path, name: str, work: Path) -> Path:
     """Compile the harness against the generated C; return the binary."""
     harness = work / "harness.c"
-    harness.write_text(HARNESS.replace("ROBOT_N", f"{name.upper()}_N").replace("ROBOT", name))
+    helper = (template_root() / "c" / "symdyn_sincos.inc").read_text(encoding="utf-8")
+    harness.write_text(HARNESS.replace("ROBOT_N", f"{name.upper()}_N").replace("ROBOT", name)
+                       .replace("SYMDYN_SINCOS_HELPER", helper))
     binary = work / "harness"
     subprocess.run(["gcc", *CFLAGS, f"-I{code_dir}", str(harness), str(code_dir / f"{name}.c"),
                     "-o", str(binary), "-lm"], check=True)

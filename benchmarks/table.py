@@ -9,10 +9,11 @@
    what ``symdyn generate`` writes). Targets of issue 22 are printed beside.
    Under each robot, ``sincos alone``: the time of the sine-cosine pairs each
    function calls (``calls`` of ``generated/ROBOT/report.json``; one ``sincos`` of a
-   joint angle of the same states per pair, timed in the same harness as the functions),
-   as a ratio of the same Pinocchio algorithm. It is the part of each ratio that
-   correctly rounded libm calls take whatever the arithmetic costs: where it is
-   above a target, no operation count meets that target.
+   joint angle of the same states per pair by the generated code's ``symdyn_sincos``,
+   timed in the same harness as the functions), as a ratio of the same Pinocchio
+   algorithm: the part of each ratio the sines and cosines take whatever the
+   arithmetic costs. ``libm sincos``: the same pairs by the C library's ``sincos``
+   (what Pinocchio calls, and the generated code before ``symdyn_sincos``).
 2. **What a model change costs** (``--times``): wall and child CPU seconds of
    ``symdyn generate panda``, ``symdyn check`` and ``symdyn generate`` of the held-out
    generic 7-joint arm (``benchmarks/generic_arms.py``, seed 0), the first
@@ -88,8 +89,10 @@ def speed_ratios(name: str, args, pinbench: Path) -> tuple[dict[str, float], dic
     finally:
         pin_model_module.pin_model = original
     ratios = {f"{a}/{b}": ours[a] / theirs[b] for a, b in COLUMNS}
-    floors = {f"{a}/{b}": ours.get(f"sincos{sincos_pairs(spec.name, a)}", 0.0) / theirs[b]
-              for a, b in COLUMNS}
+    floors = {}
+    for kind in ("sincos", "libm"):
+        floors[kind] = {f"{a}/{b}": ours.get(f"{kind}{sincos_pairs(spec.name, a)}", 0.0)
+                        / theirs[b] for a, b in COLUMNS}
     return ratios, floors
 
 
@@ -144,8 +147,9 @@ def main(argv=None) -> int:
             mark = "" if target is None else (" ok" if ratio <= target else " MISSED")
             cells.append(f"{ratio:.3f}{mark}".rjust(16))
         print(f"  {name:<9}" + "".join(cells), flush=True)
-        print(f"    {'sincos alone':<13}" + "".join(f"{floors[f'{a}/{b}']:.3f}".rjust(16)
-                                                   for a, b in COLUMNS), flush=True)
+        for kind, label in (("sincos", "sincos alone"), ("libm", "libm sincos")):
+            print(f"    {label:<13}" + "".join(f"{floors[kind][f'{a}/{b}']:.3f}".rjust(16)
+                                            for a, b in COLUMNS), flush=True)
     print("  targets: " + "; ".join(f"{n} " + " ".join(f"{t:.2f}" for t in ts)
                                     for n, ts in TARGETS.items()))
     if args.times:

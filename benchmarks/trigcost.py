@@ -10,15 +10,17 @@ for, in C compiled as the benchmarks compile generated code
   multiply-add chains, 256 operations per element, no FMA contraction, which
   ``-std=c99`` turns off);
 * ``sin``, ``cos`` — one libm call on an angle in [-pi, pi];
-* ``sincos`` — the pair by one ``sincos`` call (what the generated C uses when
-  a function needs both);
+* ``sincos`` — the pair by one libm ``sincos`` call;
+* ``symdyn_sincos`` — the pair by the generated code's own inline helper
+  (``templates/c/symdyn_sincos.inc``), what the generated C uses when a function
+  needs both (every generated sine and cosine is of such a pair);
 * numpy: ``np.sin`` and a multiplication of two arrays of 4096 angles, per
   element.
 
 Each is the best of 7 passes over 4096 seeded random angles, repeated to about
 0.1 s. It prints the times (ns) and the weights (call time / op time); the
-model's weight is compared with the measured sin/cos weight (a half sincos pair
-is the cheapest way the generated C takes a call).
+model's weight is compared with the measured sin/cos weight (half a
+``symdyn_sincos`` pair, the way the generated C takes a call).
 
 Usage::
 
@@ -41,6 +43,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from symdyn.codegen.render import template_root  # noqa: E402
 from symdyn.program.cost import TRIG_CALL_WEIGHT  # noqa: E402
 
 CFLAGS = ["-O3", "-march=native", "-std=c99"]
@@ -67,6 +70,8 @@ __attribute__((noinline)) static double arith(double x, double y) {
 }
 #define OPS 259.0
 __attribute__((noinline)) static void sincos_sum(double x, double *out) { double s, c; sincos(x, &s, &c); *out = s + c; }
+SYMDYN_SINCOS_HELPER
+__attribute__((noinline)) static void helper_sum(double x, double *out) { double s, c; symdyn_sincos(x, &s, &c); *out = s + c; }
 int main(void) {
     static double x[K], y[K], out[K];
     long i, r, reps;
@@ -89,6 +94,7 @@ int main(void) {
     BENCH("sin", out[i] = sin(x[i]), 1.0);
     BENCH("cos", out[i] = cos(x[i]), 1.0);
     BENCH("sincos", sincos_sum(x[i], &out[i]), 1.0);
+    BENCH("symdyn_sincos", helper_sum(x[i], &out[i]), 1.0);
     (void)sink;
     return 0;
 }
@@ -99,7 +105,8 @@ def c_times() -> dict[str, float]:
     """ns per op / call, measured by the C kernels above."""
     with tempfile.TemporaryDirectory(prefix="symdyn-trig-") as tmp:
         source = Path(tmp) / "trig.c"
-        source.write_text(KERNELS)
+        helper = (template_root() / "c" / "symdyn_sincos.inc").read_text(encoding="utf-8")
+        source.write_text(KERNELS.replace("SYMDYN_SINCOS_HELPER", helper))
         binary = Path(tmp) / "trig"
         subprocess.run(["gcc", *CFLAGS, str(source), "-o", str(binary), "-lm"], check=True)
         text = subprocess.run([str(binary)], check=True, capture_output=True, text=True).stdout
@@ -130,14 +137,15 @@ def main() -> int:
     npy = numpy_times()
     print(f"C, gcc {' '.join(CFLAGS)}: ns per operation or call (best of 7)")
     for name, value in c.items():
-        print(f"  {name:<7} {value:8.3f} ns  = {value / c['op']:6.1f} ops")
-    half = c["sincos"] / 2 / c["op"]
-    print(f"  a sin or cos as half a sincos pair: {half:.1f} ops")
+        print(f"  {name:<13} {value:8.3f} ns  = {value / c['op']:6.1f} ops")
+    half = c["symdyn_sincos"] / 2 / c["op"]
+    print(f"  a sin or cos as half a symdyn_sincos pair: {half:.1f} ops "
+          f"(half a libm sincos: {c['sincos'] / 2 / c['op']:.1f})")
     print("numpy, blocks of 4096: ns per element")
     for name, value in npy.items():
         print(f"  {name:<7} {value:8.3f} ns  = {value / npy['op']:6.1f} ops")
     print(f"cost model (symdyn.program.cost.TRIG_CALL_WEIGHT): {TRIG_CALL_WEIGHT} ops per sin "
-          f"or cos call; measured {half:.1f} (C, half a sincos) to "
+          f"or cos call; measured {half:.1f} (C, half a symdyn_sincos) to "
           f"{c['sin'] / c['op']:.1f} (C, a lone call), "
           f"{npy['sin'] / npy['op']:.1f} (numpy)")
     low = min(half, npy["sin"] / npy["op"])

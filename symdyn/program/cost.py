@@ -6,16 +6,16 @@ applied by :mod:`symdyn.codegen.emission` before the code is counted and printed
 
 * every multiplication, addition and division weighs 1;
 * a ``sin`` or ``cos`` call weighs :data:`TRIG_CALL_WEIGHT` = 20 (the generated C
-  computes a sine and a cosine of the same angle with one ``sincos`` call, so
-  a pair weighs 40);
+  computes a sine and a cosine of the same angle with one call of its inline
+  ``symdyn_sincos``, so a pair weighs 40);
 * every other call (``cmp``, ``select``, ``fabs``, ``sqrt`` …) weighs 1.
 
 ``benchmarks/trigcost.py`` measures what the weight stands for. On the
 development machine (2 shared cores, gcc -O3 -march=native -std=c99) a
-``sincos`` pair took 89 times, a lone ``sin`` 60 times, the time of one
-arithmetic operation of straight-line code, and numpy's ``np.sin`` 31 times a
-multiplication of the same arrays; 20 lies below all of these, so the model
-never trades a call for more arithmetic than the call costs.
+``symdyn_sincos`` pair took 91 times the time of one arithmetic operation of
+straight-line code (libm's ``sincos`` 105), a lone ``sin`` 62 times, and numpy's
+``np.sin`` 24 times a multiplication of the same arrays; 20 lies below all of
+these, so the model never trades a call for more arithmetic than the call costs.
 
 With this model the sine and cosine of an angle sum (``s23 = sin(q2 + q3)``)
 come from the angle-sum formulas whenever the function computes those of q2

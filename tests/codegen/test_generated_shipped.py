@@ -15,7 +15,8 @@
   are counted from the C syntax tree (pycparser; ``*`` a multiplication,
   binary ``+``/``-`` an addition, ``/`` a division, unary minus free, ``?:`` a
   select, relational operators a compare, ``SYMDYN_SINCOS`` one sine and one
-  cosine, other calls by name), independently of ``symdyn.program.opcount``, and
+  cosine (the file's static ``symdyn_sincos`` is that call's body, not a function of
+  the report), other calls by name), independently of ``symdyn.program.opcount``, and
   compared with the counts ``report.json`` gives for that function.
 """
 
@@ -254,7 +255,9 @@ def _c_function_counts(path: Path) -> dict[str, Counter]:
 
     result = {}
     for item in c_parser.CParser().parse(text).ext:
-        if isinstance(item, c_ast.FuncDef):
+        # the file's own static helper (symdyn_sincos) is what SYMDYN_SINCOS counts as a
+        # sine and a cosine, not a function of the report
+        if isinstance(item, c_ast.FuncDef) and "static" not in item.decl.storage:
             visitor = Visitor()
             visitor.visit(item.body)
             result[item.decl.name] = visitor.counts
@@ -296,7 +299,7 @@ def _angles(path: Path) -> dict[str, list[frozenset]]:
 
     result = {}
     for item in c_parser.CParser().parse(text).ext:
-        if not isinstance(item, c_ast.FuncDef):
+        if not isinstance(item, c_ast.FuncDef) or "static" in item.decl.storage:
             continue
         sums, angles = {}, []
         for statement in item.body.block_items or ():
