@@ -35,7 +35,7 @@ from symdyn.program.nodes import ProgramError
 from symdyn.program.opcount import OpCount, count_ops
 from symdyn.robot.spec import RobotSpec
 
-__all__ = ['CSE_RAW_MARGIN', 'raw_operations', 'Route', 'matrix_of', 'tau_program', 'kinematics_route', 'tau_derivatives_route', 'qdd_derivatives_route', 'crba_program', 'coriolis_recursion_program', 'mass_matrix_passes', 'closed_form_route', 'SharedExpansion', 'mass_cap_for_coriolis', 'method_cse_routes', 'best_cse', 'cse_backends_for', 'closed_form_budget', 'CLOSED_FORM_TERMS_PER_OP', 'CLOSED_FORM_C_TERMS_PER_OP', 'CLOSED_FORM_MIN_TERMS', 'SYMPY_CSE_NODES', 'SYMPY_CSE_MARGIN']
+__all__ = ['CSE_RAW_MARGIN', 'raw_operations', 'Route', 'matrix_of', 'tau_program', 'kinematics_route', 'tau_derivatives_route', 'qdd_derivatives_route', 'crba_program', 'coriolis_recursion_program', 'articulated_body_route', 'mass_matrix_passes', 'closed_form_route', 'SharedExpansion', 'mass_cap_for_coriolis', 'method_cse_routes', 'best_cse', 'cse_backends_for', 'closed_form_budget', 'CLOSED_FORM_TERMS_PER_OP', 'CLOSED_FORM_C_TERMS_PER_OP', 'CLOSED_FORM_MIN_TERMS', 'SYMPY_CSE_NODES', 'SYMPY_CSE_MARGIN']
 
 
 def matrix_of(dyn: Dynamics, output: str) -> sp.Matrix:
@@ -234,6 +234,23 @@ def coriolis_recursion_program(robot: RobotSpec, *, angle_sums: str = ANGLE_SUMS
     """
     from symdyn.methods.coriolis_program import coriolis_program
     return _finished(coriolis_program(robot), robot, angle_sums, polish)
+
+
+def articulated_body_route(robot: RobotSpec, *, angle_sums: str = ANGLE_SUMS,
+                           polish: bool = True) -> Program:
+    """qdd by the customised articulated-body algorithm (see
+    :mod:`symdyn.methods.articulated_program`), polished and CSE'd as the other
+    recursions; measured against the emitted LDLᵀ route by ``benchmarks/qdd_routes.py``.
+
+    Examples
+    --------
+    >>> from symdyn.program.opcount import count_ops
+    >>> from symdyn.robot.loader import load_robot
+    >>> count_ops(articulated_body_route(load_robot("twolink"))).div
+    1
+    """
+    from symdyn.methods.articulated_program import articulated_body_program
+    return _finished(articulated_body_program(robot), robot, angle_sums, polish)
 
 
 def mass_matrix_passes(robot: RobotSpec, angle_sums: str) -> Program:
