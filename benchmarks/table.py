@@ -61,9 +61,10 @@ def sincos_pairs(name: str, function: str) -> int:
     return max(calls.get("sin", 0), calls.get("cos", 0))
 
 
-def speed_ratios(name: str, args, pinbench: Path) -> tuple[dict[str, float], dict[str, float]]:
+def speed_ratios(name: str, args, pinbench: Path) -> tuple[dict[str, float], dict]:
     """Best-of-rounds ns per call of ours and Pinocchio's; the ratios of :data:`COLUMNS`,
-    and the sincos calls' alone (``sincos alone`` of the module docstring)."""
+    and the sine-cosine pairs' alone, ``{"sincos": ..., "libm": ...}`` (``sincos alone``
+    and ``libm sincos`` of the module docstring)."""
     import oracle.pin_model as pin_model_module
     import pinocchio as pin
 
