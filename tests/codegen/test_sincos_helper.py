@@ -134,3 +134,19 @@ def test_the_edges_of_its_range_agree_with_the_exact_values(helper):
     exact_s, exact_c = _mpmath_exact(x)
     assert _ulps_mp(s, exact_s).max() <= 1.0
     assert _ulps_mp(c, exact_c).max() <= 1.0
+
+
+def test_its_coefficients_are_the_fits_of_tools_sincos_coefficients():
+    """Every coefficient of P and Q in the template is the double of the fit the tool
+    makes (no hand-copied digits)."""
+    import importlib.util
+    from pathlib import Path
+    path = Path(__file__).resolve().parents[2] / "tools" / "sincos_coefficients.py"
+    spec = importlib.util.spec_from_file_location("_sincos_coefficients", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    text = (template_root() / "c" / "symdyn_sincos.inc").read_text(encoding="utf-8")
+    for values, error in module.coefficients().values():
+        assert error < 1e-16
+        for value in values:
+            assert repr(value) in text, value
