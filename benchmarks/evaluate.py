@@ -84,12 +84,14 @@ HARNESS = r"""#define _GNU_SOURCE 1
 #define N ROBOT_N
 SYMDYN_SINCOS_HELPER
 /* k sine-cosine pairs of the state's first k joint angles by the generated code's
-   symdyn_sincos: what k pairs of a generated function cost alone (benchmarks/table.py,
-   "sincos alone"); and by the C library's sincos, which it used before ("libm sincos") */
+   symdyn_sincos_n, in one call: what k pairs of a generated function cost alone
+   (benchmarks/table.py, "sincos alone"); and by the C library's sincos, which it used
+   before ("libm sincos") */
 static void sincos_first(const double *q, int k, double *out) {
-    double acc = 0, s, c;
+    double acc = 0, s[N], c[N];
     int j;
-    for (j = 0; j < k; j++) { symdyn_sincos(q[j], &s, &c); acc += s * c; }
+    symdyn_sincos_n(k, q, s, c);
+    for (j = 0; j < k; j++) acc += s[j] * c[j];
     out[0] = acc;
 }
 static void libm_first(const double *q, int k, double *out) {

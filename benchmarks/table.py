@@ -8,12 +8,12 @@
    code timed is the committed ``generated/ROBOT/`` (the drift test keeps it equal to
    what ``symdyn generate`` writes). Targets of issue 22 are printed beside.
    Under each robot, ``sincos alone``: the time of the sine-cosine pairs each
-   function calls (``calls`` of ``generated/ROBOT/report.json``; one ``sincos`` of a
-   joint angle of the same states per pair by the generated code's ``symdyn_sincos``,
-   timed in the same harness as the functions), as a ratio of the same Pinocchio
-   algorithm: the part of each ratio the sines and cosines take whatever the
+   function calls (``calls`` of ``generated/ROBOT/report.json``; the sines and cosines
+   of as many joint angles of the same states by one call of the generated code's
+   ``symdyn_sincos_n``, timed in the same harness as the functions), as a ratio of the
+   same Pinocchio algorithm: the part of each ratio the sines and cosines take whatever the
    arithmetic costs. ``libm sincos``: the same pairs by the C library's ``sincos``
-   (what Pinocchio calls, and the generated code before ``symdyn_sincos``).
+   (what Pinocchio calls, and the generated code before ``symdyn_sincos_n``).
 2. **What a model change costs** (``--times``): wall and child CPU seconds of
    ``symdyn generate panda``, ``symdyn check`` and ``symdyn generate`` of the held-out
    generic 7-joint arm (``benchmarks/generic_arms.py``, seed 0), the first

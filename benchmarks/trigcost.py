@@ -11,16 +11,20 @@ for, in C compiled as the benchmarks compile generated code
   ``-std=c99`` turns off);
 * ``sin``, ``cos`` — one libm call on an angle in [-pi, pi];
 * ``sincos`` — the pair by one libm ``sincos`` call;
-* ``symdyn_sincos`` — the pair by the generated code's own inline helper
-  (``templates/c/symdyn_sincos.inc``), what the generated C uses when a function
-  needs both (every generated sine and cosine is of such a pair);
+* ``symdyn_sincos`` — one pair by one call of the generated code's own inline
+  helper ``symdyn_sincos_n`` (``templates/c/symdyn_sincos.inc``; every generated
+  sine and cosine is of such a pair);
+* ``symdyn_sincos_n4`` — per pair, four pairs by one call, the way a generated
+  function takes the sines and cosines of its joint angles (the compiler computes
+  several angles per instruction);
 * numpy: ``np.sin`` and a multiplication of two arrays of 4096 angles, per
   element.
 
 Each is the best of 7 passes over 4096 seeded random angles, repeated to about
 0.1 s. It prints the times (ns) and the weights (call time / op time); the
-model's weight is compared with the measured sin/cos weight (half a
-``symdyn_sincos`` pair, the way the generated C takes a call).
+model's weight is compared with the measured sin/cos weight (half a pair in a block of
+four, the way a generated function takes its angles), and both with what the weight
+decides: a pair of an angle sum, or the 6 operations of the angle-sum formulas.
 
 Usage::
 
@@ -71,7 +75,13 @@ __attribute__((noinline)) static double arith(double x, double y) {
 #define OPS 259.0
 __attribute__((noinline)) static void sincos_sum(double x, double *out) { double s, c; sincos(x, &s, &c); *out = s + c; }
 SYMDYN_SINCOS_HELPER
-__attribute__((noinline)) static void helper_sum(double x, double *out) { double s, c; symdyn_sincos(x, &s, &c); *out = s + c; }
+__attribute__((noinline)) static void helper_sum(double x, double *out) { double s, c; symdyn_sincos_n(1, &x, &s, &c); *out = s + c; }
+__attribute__((noinline)) static void block_sum(double x, double y, double *out) {
+    const double a[4] = {x, y, x + 0.5, y - 0.5};
+    double s[4], c[4];
+    symdyn_sincos_n(4, a, s, c);
+    *out = (s[0] + c[0]) + (s[1] + c[1]) + (s[2] + c[2]) + (s[3] + c[3]);
+}
 int main(void) {
     static double x[K], y[K], out[K];
     long i, r, reps;
@@ -95,6 +105,7 @@ int main(void) {
     BENCH("cos", out[i] = cos(x[i]), 1.0);
     BENCH("sincos", sincos_sum(x[i], &out[i]), 1.0);
     BENCH("symdyn_sincos", helper_sum(x[i], &out[i]), 1.0);
+    BENCH("symdyn_sincos_n4", block_sum(x[i], y[i], &out[i]), 4.0);
     (void)sink;
     return 0;
 }
@@ -137,20 +148,27 @@ def main() -> int:
     npy = numpy_times()
     print(f"C, gcc {' '.join(CFLAGS)}: ns per operation or call (best of 7)")
     for name, value in c.items():
-        print(f"  {name:<13} {value:8.3f} ns  = {value / c['op']:6.1f} ops")
+        print(f"  {name:<16} {value:8.3f} ns  = {value / c['op']:6.1f} ops")
     half = c["symdyn_sincos"] / 2 / c["op"]
-    print(f"  a sin or cos as half a symdyn_sincos pair: {half:.1f} ops "
-          f"(half a libm sincos: {c['sincos'] / 2 / c['op']:.1f})")
+    half_block = c["symdyn_sincos_n4"] / 2 / c["op"]
+    print(f"  a sin or cos as half a symdyn_sincos pair: {half:.1f} ops, in a block of "
+          f"four: {half_block:.1f} (half a libm sincos: {c['sincos'] / 2 / c['op']:.1f})")
     print("numpy, blocks of 4096: ns per element")
     for name, value in npy.items():
         print(f"  {name:<7} {value:8.3f} ns  = {value / npy['op']:6.1f} ops")
     print(f"cost model (symdyn.program.cost.TRIG_CALL_WEIGHT): {TRIG_CALL_WEIGHT} ops per sin "
-          f"or cos call; measured {half:.1f} (C, half a symdyn_sincos) to "
-          f"{c['sin'] / c['op']:.1f} (C, a lone call), "
+          f"or cos call; measured {half_block:.1f} (C, half a pair of a block of four), "
+          f"{half:.1f} (C, half a lone symdyn_sincos pair), "
+          f"{c['sin'] / c['op']:.1f} (C, a lone libm call), "
           f"{npy['sin'] / npy['op']:.1f} (numpy)")
-    low = min(half, npy["sin"] / npy["op"])
-    print("the model is conservative (below every measurement)" if TRIG_CALL_WEIGHT <= low
-          else "the model weighs a call MORE than measured: lower TRIG_CALL_WEIGHT")
+    # what the weight decides: a sine-cosine pair of an angle sum, or the 4 products and
+    # 2 sums of the angle-sum formulas (symdyn.program.cost.angle_sums_from_products)
+    pair = 2 * min(half_block, half, npy["sin"] / npy["op"])
+    formulas = 6
+    agree = (2 * TRIG_CALL_WEIGHT > formulas) == (pair > formulas)
+    print(f"the cheapest measured pair ({pair:.1f} ops) and the model's ({2 * TRIG_CALL_WEIGHT}) "
+          f"{'both exceed' if agree else 'DISAGREE about'} the {formulas} operations of the "
+          "angle-sum formulas")
     return 0
 
 

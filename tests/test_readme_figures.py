@@ -113,8 +113,8 @@ def test_rigid_puma_tau_count(readme, tmp_path):
     generate(rigid, "cheapest", "c", tmp_path / "rigid")
     tau = json.loads((tmp_path / "rigid" / "report.json").read_text())["emitted"]["tau"]
     assert (f"inverse dynamics takes {tau['mul']} multiplications, {tau['add']} additions "
-            f"and {_pairs(tau)} sine/cosine pairs (one `symdyn_sincos` call each) for the "
-            "rigid arm") in readme
+            f"and {_pairs(tau)} sine/cosine pairs (computed together by `symdyn_sincos_n`) "
+            "for the rigid arm") in readme
 
 
 @pytest.mark.slow     # the regressors of two six-joint arms, and the Puma's emitted code

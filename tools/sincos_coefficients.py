@@ -1,4 +1,4 @@
-"""The polynomial coefficients of ``symdyn_sincos`` (templates/c/symdyn_sincos.inc).
+"""The polynomial coefficients of ``symdyn_sincos_n`` (templates/c/symdyn_sincos.inc).
 
 With ``z = r²`` on ``[0, (π/4)²]`` (a little beyond, for the rounding of the reduced
 angle), ``sin r = r + r·z·P(z)`` and ``cos r = 1 − z/2 + z²·Q(z)``; P and Q, of degree
@@ -8,7 +8,7 @@ angle), ``sin r = r + r·z·P(z)`` and ``cos r = 1 − z/2 + z²·Q(z)``; P and 
 
 rounded to doubles. The fits' own errors, printed below, are a few 1e-17 of P and 1e-18
 of Q, so under 0.1 ulp of the sine and cosine; the helper's measured error (at most
-0.86 ulp) is checked by tests/codegen/test_sincos_helper.py, which also checks that the
+0.88 ulp) is checked by tests/codegen/test_sincos_helper.py, which also checks that the
 coefficients in the template are these.
 
 Usage::

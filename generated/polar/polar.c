@@ -25,8 +25,9 @@
  *       from newton_euler, route forward_mode(cse:newton_euler)
  *   polar_qdd_derivatives 78 mul, 41 add, 2 div; calls: cos 1, sin 1
  *       from kane M, newton_euler tau, route ldlt(M, -tau_derivatives at qdd)
- * A sine and cosine of the same angle are computed by one call, SYMDYN_SINCOS:
- * symdyn_sincos below unless SYMDYN_LIBM_SINCOS is defined.
+ * The sines and cosines a function needs are computed together, by one call of
+ * SYMDYN_SINCOS_N for the angles available at that point: symdyn_sincos_n below
+ * unless SYMDYN_LIBM_SINCOS is defined.
  */
 #ifndef _GNU_SOURCE
 #define _GNU_SOURCE 1
@@ -36,60 +37,84 @@
 #include "polar.h"
 
 /*
- * The sine and cosine of a joint angle. symdyn_sincos is inline straight-line code,
- * so the compiler interleaves it with the dynamics around it. It is within 1 ulp of
- * the exact values (0.86 ulp at most on 8 million angles, tests/codegen/
- * test_sincos_helper.py) and gives way to the C library for |x| > 1e5, |x| < 2^-26,
- * infinities and NaN. Compile with -DSYMDYN_LIBM_SINCOS to use the C library's sincos
- * (or sin and cos) throughout, or define SYMDYN_SINCOS(x, s, c) yourself. Under
- * -ffast-math, which would reassociate the compensated steps below, the C library's
- * is used.
+ * The sines and cosines of a function's joint angles, all in one call:
+ * symdyn_sincos_n(n, x, s, c) sets s[i] = sin x[i] and c[i] = cos x[i] for i < n.
+ * It is inline straight-line code over the n angles, with no branch in the first
+ * loop, so an optimising compiler computes several angles per instruction (gcc -O3:
+ * two with SSE2, four with AVX2) and interleaves them with the dynamics around
+ * them. It is within 1 ulp of the exact values (0.88 ulp at most on 8 million
+ * angles, tests/codegen/test_sincos_helper.py); the second loop gives the angles
+ * with |x| > 1e5, |x| < 2^-26, infinities and NaN to the C library. Compile with
+ * -DSYMDYN_LIBM_SINCOS to use the C library's sincos (or sin and cos) throughout,
+ * or define SYMDYN_SINCOS_N(n, x, s, c) yourself. Under -ffast-math, which would
+ * reassociate the compensated steps below, the C library's is used.
  *
- * x = k pi/2 + r with |r| <= pi/4: pi/2 is split into three parts, the first two of
- * 33 significant bits, so k times each is exact for |k| < 2^20 and r is carried as
- * hi + lo; sin r = r + r^3 P(r^2) and cos r = 1 - r^2/2 + r^4 Q(r^2), with P and Q
- * of degree 5 fitted by tools/sincos_coefficients.py (Chebyshev fits, errors under
- * 0.1 ulp of the result); the quadrant of k swaps and negates.
+ * x = k pi/2 + r with |r| <= pi/4: k is y = x 2/pi rounded to the nearest integer
+ * by adding and subtracting 1.5 * 2^52, whose low bits are then k's; pi/2 is split
+ * into three parts, the first two of 33 significant bits, so k times each is exact
+ * for |k| < 2^20 and r is carried as hi + lo; sin r = r + r^3 P(r^2) and
+ * cos r = 1 - r^2/2 + r^4 Q(r^2), with P and Q of degree 5 fitted by
+ * tools/sincos_coefficients.py (Chebyshev fits, errors under 0.1 ulp of the
+ * result); bit 0 of k swaps sine and cosine and bits 1 of k and of k + 1 flip
+ * their signs, by masks on the doubles' bits.
  */
-static inline void symdyn_sincos(double x, double *s, double *c)
+static inline void symdyn_sincos_n(int n, const double *x, double *s, double *c)
 {
-    if (!(fabs(x) >= 1.4901161193847656e-08 && fabs(x) <= 1.0e5)) {
-        *s = sin(x);
-        *c = cos(x);
-        return;
+    int i;
+    for (i = 0; i < n; ++i) {
+        union { double d; unsigned long long u; } shifted, sine, cosine, out_s, out_c;
+        const double xi = x[i];
+        shifted.d = xi * 0.63661977236758134 + 6755399441055744.0;
+        const unsigned long long k = shifted.u;
+        const double kd = shifted.d - 6755399441055744.0;
+        const double t = xi - kd * 1.5707963267341256;
+        const double w = kd * 6.077100506303966e-11;
+        const double hi = t - w;
+        const double lo = ((t - hi) - w) - kd * 2.0222662487959506e-21;
+        const double z = hi * hi;
+        const double ps = z * (-0.16666666666666666 + z * (0.008333333333330948
+            + z * (-0.00019841269836756774 + z * (2.7557316101617874e-06
+            + z * (-2.505113165023518e-08 + z * 1.5918115263265974e-10)))));
+        sine.d = hi + (hi * ps + lo * (1.0 - 0.5 * z));
+        const double half = 0.5 * z;
+        const double lead = 1.0 - half;
+        const double pc = z * z * (0.041666666666666664 + z * (-0.0013888888888887398
+            + z * (2.480158729876456e-05 + z * (-2.7557317271145144e-07
+            + z * (2.087614614655861e-09 + z * -1.1382623647474604e-11)))));
+        cosine.d = lead + (((1.0 - lead) - half) + (pc - hi * lo));
+        const unsigned long long swap = 0 - (k & 1);
+        out_s.u = ((sine.u & ~swap) | (cosine.u & swap)) ^ ((k & 2) << 62);
+        out_c.u = ((cosine.u & ~swap) | (sine.u & swap)) ^ (((k + 1) & 2) << 62);
+        s[i] = out_s.d;
+        c[i] = out_c.d;
     }
-    const double y = x * 0.63661977236758134;
-    const long long k = (long long)(y + copysign(0.5, y));
-    const double kd = (double)k;
-    const double t = x - kd * 1.5707963267341256;
-    const double w = kd * 6.077100506303966e-11;
-    const double hi = t - w;
-    const double lo = ((t - hi) - w) - kd * 2.0222662487959506e-21;
-    const double z = hi * hi;
-    const double ps = z * (-0.16666666666666666 + z * (0.008333333333330948
-        + z * (-0.00019841269836756774 + z * (2.7557316101617874e-06
-        + z * (-2.505113165023518e-08 + z * 1.5918115263265974e-10)))));
-    const double sine = hi + (hi * ps + lo * (1.0 - 0.5 * z));
-    const double half = 0.5 * z;
-    const double lead = 1.0 - half;
-    const double pc = z * z * (0.041666666666666664 + z * (-0.0013888888888887398
-        + z * (2.480158729876456e-05 + z * (-2.7557317271145144e-07
-        + z * (2.087614614655861e-09 + z * -1.1382623647474604e-11)))));
-    const double cosine = lead + (((1.0 - lead) - half) + (pc - hi * lo));
-    const double sk = (k & 1) ? cosine : sine, ck = (k & 1) ? sine : cosine;
-    *s = (k & 2) ? -sk : sk;
-    *c = ((k + 1) & 2) ? -ck : ck;
+    for (i = 0; i < n; ++i) {
+        if (!(fabs(x[i]) >= 1.4901161193847656e-08 && fabs(x[i]) <= 1.0e5)) {
+            s[i] = sin(x[i]);
+            c[i] = cos(x[i]);
+        }
+    }
 }
 
-#ifndef SYMDYN_SINCOS
+#ifndef SYMDYN_SINCOS_N
 #if !defined(SYMDYN_LIBM_SINCOS) && !defined(__FAST_MATH__)
-#define SYMDYN_SINCOS(x, s, c) symdyn_sincos((x), (s), (c))
-#elif defined(__GLIBC__)
-#define SYMDYN_SINCOS(x, s, c) sincos((x), (s), (c))
-#elif defined(__APPLE__)
-#define SYMDYN_SINCOS(x, s, c) __sincos((x), (s), (c))
+#define SYMDYN_SINCOS_N(n, x, s, c) symdyn_sincos_n((n), (x), (s), (c))
 #else
-#define SYMDYN_SINCOS(x, s, c) do { *(s) = sin(x); *(c) = cos(x); } while (0)
+static inline void symdyn_libm_sincos_n(int n, const double *x, double *s, double *c)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+#if defined(__GLIBC__)
+        sincos(x[i], s + i, c + i);
+#elif defined(__APPLE__)
+        __sincos(x[i], s + i, c + i);
+#else
+        s[i] = sin(x[i]);
+        c[i] = cos(x[i]);
+#endif
+    }
+}
+#define SYMDYN_SINCOS_N(n, x, s, c) symdyn_libm_sincos_n((n), (x), (s), (c))
 #endif
 #endif
 
@@ -121,8 +146,10 @@ void polar_C(const double *q, const double *qd, double *C, const double *params)
  * 10 mul, 4 add, 0 div; calls: cos 1, sin 1; from lagrange, route cse:lagrange. */
 void polar_G(const double *q, double *G, const double *params)
 {
-    double s1, c1;
-    SYMDYN_SINCOS(q[0], &s1, &c1);
+    const double polar_sincos0_x[1] = { q[0] };
+    double polar_sincos0_s[1], polar_sincos0_c[1];
+    SYMDYN_SINCOS_N(1, polar_sincos0_x, polar_sincos0_s, polar_sincos0_c);
+    const double s1 = polar_sincos0_s[0], c1 = polar_sincos0_c[0];
     const double G_t0 = 9.8100000000000005*params[10];
     G[0] = G_t0*(c1*params[11] - params[13]*s1 - q[1]*s1) + 9.8100000000000005*params[0]*(c1*params[1] - params[3]*s1);
     G[1] = G_t0*c1;
@@ -142,8 +169,10 @@ void polar_F(const double *qd, double *F, const double *params)
  * 26 mul, 18 add, 0 div; calls: cos 1, sin 1; from newton_euler, route cse:newton_euler. */
 void polar_tau(const double *q, const double *qd, const double *qdd, double *tau, const double *params)
 {
-    double s1, c1;
-    SYMDYN_SINCOS(q[0], &s1, &c1);
+    const double polar_sincos0_x[1] = { q[0] };
+    double polar_sincos0_s[1], polar_sincos0_c[1];
+    SYMDYN_SINCOS_N(1, polar_sincos0_x, polar_sincos0_s, polar_sincos0_c);
+    const double s1 = polar_sincos0_s[0], c1 = polar_sincos0_c[0];
     const double tau_t0 = 9.8100000000000005*c1;
     const double tau_t1 = qd[0]*qd[0];
     const double t2 = -9.8100000000000005*s1;
@@ -157,9 +186,11 @@ void polar_tau(const double *q, const double *qd, const double *qdd, double *tau
  * 32 mul, 21 add, 2 div; calls: cos 1, sin 1; from kane M, newton_euler tau, route ldlt(M, tau at qdd=0). */
 void polar_qdd(const double *q, const double *qd, const double *tau, double *qdd, const double *params)
 {
+    const double polar_sincos0_x[1] = { q[0] };
+    double polar_sincos0_s[1], polar_sincos0_c[1];
+    SYMDYN_SINCOS_N(1, polar_sincos0_x, polar_sincos0_s, polar_sincos0_c);
+    const double s1 = polar_sincos0_s[0], c1 = polar_sincos0_c[0];
     const double t0 = params[11]*params[10];
-    double s1, c1;
-    SYMDYN_SINCOS(q[0], &s1, &c1);
     const double tau_t0 = 9.8100000000000005*c1;
     const double tau_t1 = qd[0]*qd[0];
     const double t2 = -9.8100000000000005*s1;
@@ -185,8 +216,10 @@ void polar_qdd(const double *q, const double *qd, const double *tau, double *qdd
 void polar_fk(const double *q, double *T, const double *params)
 {
     (void)params;
-    double s1, c1;
-    SYMDYN_SINCOS(q[0], &s1, &c1);
+    const double polar_sincos0_x[1] = { q[0] };
+    double polar_sincos0_s[1], polar_sincos0_c[1];
+    SYMDYN_SINCOS_N(1, polar_sincos0_x, polar_sincos0_s, polar_sincos0_c);
+    const double s1 = polar_sincos0_s[0], c1 = polar_sincos0_c[0];
     const double k0 = -q[1]*s1;
     const double k1 = c1*q[1];
     T[0] = c1;
@@ -244,8 +277,10 @@ void polar_fk(const double *q, double *T, const double *params)
 void polar_jacobian(const double *q, double *J, const double *params)
 {
     (void)params;
-    double s1, c1;
-    SYMDYN_SINCOS(q[0], &s1, &c1);
+    const double polar_sincos0_x[1] = { q[0] };
+    double polar_sincos0_s[1], polar_sincos0_c[1];
+    SYMDYN_SINCOS_N(1, polar_sincos0_x, polar_sincos0_s, polar_sincos0_c);
+    const double s1 = polar_sincos0_s[0], c1 = polar_sincos0_c[0];
     const double k0 = -q[1]*s1;
     const double k1 = c1*q[1];
     J[0] = -k1;
@@ -267,8 +302,10 @@ void polar_jacobian(const double *q, double *J, const double *params)
 void polar_jacobian_dot_qd(const double *q, const double *qd, double *a, const double *params)
 {
     (void)params;
-    double s1, c1;
-    SYMDYN_SINCOS(q[0], &s1, &c1);
+    const double polar_sincos0_x[1] = { q[0] };
+    double polar_sincos0_s[1], polar_sincos0_c[1];
+    SYMDYN_SINCOS_N(1, polar_sincos0_x, polar_sincos0_s, polar_sincos0_c);
+    const double s1 = polar_sincos0_s[0], c1 = polar_sincos0_c[0];
     const double k0 = -q[1]*s1;
     const double k1 = c1*q[1];
     const double t8 = qd[1]*s1;
@@ -289,8 +326,10 @@ void polar_jacobian_dot_qd(const double *q, const double *qd, double *a, const d
  * 30 mul, 12 add, 0 div; calls: cos 1, sin 1; from newton_euler, route forward_mode(cse:newton_euler). */
 void polar_tau_derivatives(const double *q, const double *qd, const double *qdd, double *dtau_dq, double *dtau_dqd, const double *params)
 {
-    double s1, d_s1_0;
-    SYMDYN_SINCOS(q[0], &s1, &d_s1_0);
+    const double polar_sincos0_x[1] = { q[0] };
+    double polar_sincos0_s[1], polar_sincos0_c[1];
+    SYMDYN_SINCOS_N(1, polar_sincos0_x, polar_sincos0_s, polar_sincos0_c);
+    const double s1 = polar_sincos0_s[0], d_s1_0 = polar_sincos0_c[0];
     const double t15 = -9.8100000000000005*s1;
     const double t1 = qd[0]*qd[0];
     const double t16 = 2.0*qd[0];
@@ -319,9 +358,11 @@ void polar_tau_derivatives(const double *q, const double *qd, const double *qdd,
  * 78 mul, 41 add, 2 div; calls: cos 1, sin 1; from kane M, newton_euler tau, route ldlt(M, -tau_derivatives at qdd). */
 void polar_qdd_derivatives(const double *q, const double *qd, const double *tau, double *dqdd_dq, double *dqdd_dqd, double *Minv, const double *params)
 {
+    const double polar_sincos0_x[1] = { q[0] };
+    double polar_sincos0_s[1], polar_sincos0_c[1];
+    SYMDYN_SINCOS_N(1, polar_sincos0_x, polar_sincos0_s, polar_sincos0_c);
+    const double s1 = polar_sincos0_s[0], c1 = polar_sincos0_c[0];
     const double t0 = params[11]*params[10];
-    double s1, c1;
-    SYMDYN_SINCOS(q[0], &s1, &c1);
     const double tau_t0 = 9.8100000000000005*c1;
     const double tau_t1 = qd[0]*qd[0];
     const double t2 = -9.8100000000000005*s1;

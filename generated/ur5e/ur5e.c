@@ -25,8 +25,9 @@
  *       from newton_euler, route forward_mode(newton_euler_program)
  *   ur5e_qdd_derivatives 2287 mul, 1821 add, 6 div; calls: cos 4, sin 4
  *       from newton_euler M, newton_euler tau, route ldlt(M, -tau_derivatives at qdd)
- * A sine and cosine of the same angle are computed by one call, SYMDYN_SINCOS:
- * symdyn_sincos below unless SYMDYN_LIBM_SINCOS is defined.
+ * The sines and cosines a function needs are computed together, by one call of
+ * SYMDYN_SINCOS_N for the angles available at that point: symdyn_sincos_n below
+ * unless SYMDYN_LIBM_SINCOS is defined.
  */
 #ifndef _GNU_SOURCE
 #define _GNU_SOURCE 1
@@ -36,60 +37,84 @@
 #include "ur5e.h"
 
 /*
- * The sine and cosine of a joint angle. symdyn_sincos is inline straight-line code,
- * so the compiler interleaves it with the dynamics around it. It is within 1 ulp of
- * the exact values (0.86 ulp at most on 8 million angles, tests/codegen/
- * test_sincos_helper.py) and gives way to the C library for |x| > 1e5, |x| < 2^-26,
- * infinities and NaN. Compile with -DSYMDYN_LIBM_SINCOS to use the C library's sincos
- * (or sin and cos) throughout, or define SYMDYN_SINCOS(x, s, c) yourself. Under
- * -ffast-math, which would reassociate the compensated steps below, the C library's
- * is used.
+ * The sines and cosines of a function's joint angles, all in one call:
+ * symdyn_sincos_n(n, x, s, c) sets s[i] = sin x[i] and c[i] = cos x[i] for i < n.
+ * It is inline straight-line code over the n angles, with no branch in the first
+ * loop, so an optimising compiler computes several angles per instruction (gcc -O3:
+ * two with SSE2, four with AVX2) and interleaves them with the dynamics around
+ * them. It is within 1 ulp of the exact values (0.88 ulp at most on 8 million
+ * angles, tests/codegen/test_sincos_helper.py); the second loop gives the angles
+ * with |x| > 1e5, |x| < 2^-26, infinities and NaN to the C library. Compile with
+ * -DSYMDYN_LIBM_SINCOS to use the C library's sincos (or sin and cos) throughout,
+ * or define SYMDYN_SINCOS_N(n, x, s, c) yourself. Under -ffast-math, which would
+ * reassociate the compensated steps below, the C library's is used.
  *
- * x = k pi/2 + r with |r| <= pi/4: pi/2 is split into three parts, the first two of
- * 33 significant bits, so k times each is exact for |k| < 2^20 and r is carried as
- * hi + lo; sin r = r + r^3 P(r^2) and cos r = 1 - r^2/2 + r^4 Q(r^2), with P and Q
- * of degree 5 fitted by tools/sincos_coefficients.py (Chebyshev fits, errors under
- * 0.1 ulp of the result); the quadrant of k swaps and negates.
+ * x = k pi/2 + r with |r| <= pi/4: k is y = x 2/pi rounded to the nearest integer
+ * by adding and subtracting 1.5 * 2^52, whose low bits are then k's; pi/2 is split
+ * into three parts, the first two of 33 significant bits, so k times each is exact
+ * for |k| < 2^20 and r is carried as hi + lo; sin r = r + r^3 P(r^2) and
+ * cos r = 1 - r^2/2 + r^4 Q(r^2), with P and Q of degree 5 fitted by
+ * tools/sincos_coefficients.py (Chebyshev fits, errors under 0.1 ulp of the
+ * result); bit 0 of k swaps sine and cosine and bits 1 of k and of k + 1 flip
+ * their signs, by masks on the doubles' bits.
  */
-static inline void symdyn_sincos(double x, double *s, double *c)
+static inline void symdyn_sincos_n(int n, const double *x, double *s, double *c)
 {
-    if (!(fabs(x) >= 1.4901161193847656e-08 && fabs(x) <= 1.0e5)) {
-        *s = sin(x);
-        *c = cos(x);
-        return;
+    int i;
+    for (i = 0; i < n; ++i) {
+        union { double d; unsigned long long u; } shifted, sine, cosine, out_s, out_c;
+        const double xi = x[i];
+        shifted.d = xi * 0.63661977236758134 + 6755399441055744.0;
+        const unsigned long long k = shifted.u;
+        const double kd = shifted.d - 6755399441055744.0;
+        const double t = xi - kd * 1.5707963267341256;
+        const double w = kd * 6.077100506303966e-11;
+        const double hi = t - w;
+        const double lo = ((t - hi) - w) - kd * 2.0222662487959506e-21;
+        const double z = hi * hi;
+        const double ps = z * (-0.16666666666666666 + z * (0.008333333333330948
+            + z * (-0.00019841269836756774 + z * (2.7557316101617874e-06
+            + z * (-2.505113165023518e-08 + z * 1.5918115263265974e-10)))));
+        sine.d = hi + (hi * ps + lo * (1.0 - 0.5 * z));
+        const double half = 0.5 * z;
+        const double lead = 1.0 - half;
+        const double pc = z * z * (0.041666666666666664 + z * (-0.0013888888888887398
+            + z * (2.480158729876456e-05 + z * (-2.7557317271145144e-07
+            + z * (2.087614614655861e-09 + z * -1.1382623647474604e-11)))));
+        cosine.d = lead + (((1.0 - lead) - half) + (pc - hi * lo));
+        const unsigned long long swap = 0 - (k & 1);
+        out_s.u = ((sine.u & ~swap) | (cosine.u & swap)) ^ ((k & 2) << 62);
+        out_c.u = ((cosine.u & ~swap) | (sine.u & swap)) ^ (((k + 1) & 2) << 62);
+        s[i] = out_s.d;
+        c[i] = out_c.d;
     }
-    const double y = x * 0.63661977236758134;
-    const long long k = (long long)(y + copysign(0.5, y));
-    const double kd = (double)k;
-    const double t = x - kd * 1.5707963267341256;
-    const double w = kd * 6.077100506303966e-11;
-    const double hi = t - w;
-    const double lo = ((t - hi) - w) - kd * 2.0222662487959506e-21;
-    const double z = hi * hi;
-    const double ps = z * (-0.16666666666666666 + z * (0.008333333333330948
-        + z * (-0.00019841269836756774 + z * (2.7557316101617874e-06
-        + z * (-2.505113165023518e-08 + z * 1.5918115263265974e-10)))));
-    const double sine = hi + (hi * ps + lo * (1.0 - 0.5 * z));
-    const double half = 0.5 * z;
-    const double lead = 1.0 - half;
-    const double pc = z * z * (0.041666666666666664 + z * (-0.0013888888888887398
-        + z * (2.480158729876456e-05 + z * (-2.7557317271145144e-07
-        + z * (2.087614614655861e-09 + z * -1.1382623647474604e-11)))));
-    const double cosine = lead + (((1.0 - lead) - half) + (pc - hi * lo));
-    const double sk = (k & 1) ? cosine : sine, ck = (k & 1) ? sine : cosine;
-    *s = (k & 2) ? -sk : sk;
-    *c = ((k + 1) & 2) ? -ck : ck;
+    for (i = 0; i < n; ++i) {
+        if (!(fabs(x[i]) >= 1.4901161193847656e-08 && fabs(x[i]) <= 1.0e5)) {
+            s[i] = sin(x[i]);
+            c[i] = cos(x[i]);
+        }
+    }
 }
 
-#ifndef SYMDYN_SINCOS
+#ifndef SYMDYN_SINCOS_N
 #if !defined(SYMDYN_LIBM_SINCOS) && !defined(__FAST_MATH__)
-#define SYMDYN_SINCOS(x, s, c) symdyn_sincos((x), (s), (c))
-#elif defined(__GLIBC__)
-#define SYMDYN_SINCOS(x, s, c) sincos((x), (s), (c))
-#elif defined(__APPLE__)
-#define SYMDYN_SINCOS(x, s, c) __sincos((x), (s), (c))
+#define SYMDYN_SINCOS_N(n, x, s, c) symdyn_sincos_n((n), (x), (s), (c))
 #else
-#define SYMDYN_SINCOS(x, s, c) do { *(s) = sin(x); *(c) = cos(x); } while (0)
+static inline void symdyn_libm_sincos_n(int n, const double *x, double *s, double *c)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+#if defined(__GLIBC__)
+        sincos(x[i], s + i, c + i);
+#elif defined(__APPLE__)
+        __sincos(x[i], s + i, c + i);
+#else
+        s[i] = sin(x[i]);
+        c[i] = cos(x[i]);
+#endif
+    }
+}
+#define SYMDYN_SINCOS_N(n, x, s, c) symdyn_libm_sincos_n((n), (x), (s), (c))
 #endif
 #endif
 
@@ -97,14 +122,13 @@ static inline void symdyn_sincos(double x, double *s, double *c)
  * 114 mul, 85 add, 0 div; calls: cos 4, sin 4; from newton_euler, route newton_euler_crba. */
 void ur5e_M(const double *q, double *M)
 {
-    double s2, c2;
-    SYMDYN_SINCOS(q[1], &s2, &c2);
-    double s3, c3;
-    SYMDYN_SINCOS(q[2], &s3, &c3);
-    double s4, c4;
-    SYMDYN_SINCOS(q[3], &s4, &c4);
-    double s5, c5;
-    SYMDYN_SINCOS(q[4], &s5, &c5);
+    const double ur5e_sincos0_x[4] = { q[1], q[2], q[3], q[4] };
+    double ur5e_sincos0_s[4], ur5e_sincos0_c[4];
+    SYMDYN_SINCOS_N(4, ur5e_sincos0_x, ur5e_sincos0_s, ur5e_sincos0_c);
+    const double s2 = ur5e_sincos0_s[0], c2 = ur5e_sincos0_c[0];
+    const double s3 = ur5e_sincos0_s[1], c3 = ur5e_sincos0_c[1];
+    const double s4 = ur5e_sincos0_s[2], c4 = ur5e_sincos0_c[2];
+    const double s5 = ur5e_sincos0_s[3], c5 = ur5e_sincos0_c[3];
     const double t2 = -0.057172964999999999*s5;
     const double t91 = 0.057172964999999999*c5;
     const double t7 = 0.0065471905456483334*s5;
@@ -242,14 +266,13 @@ void ur5e_M(const double *q, double *M)
  * 498 mul, 407 add, 0 div; calls: cos 4, sin 4; from lagrange, route closed_form:lagrange. */
 void ur5e_C(const double *q, const double *qd, double *C)
 {
-    double s2, c2;
-    SYMDYN_SINCOS(q[1], &s2, &c2);
-    double s3, c3;
-    SYMDYN_SINCOS(q[2], &s3, &c3);
-    double s4, c4;
-    SYMDYN_SINCOS(q[3], &s4, &c4);
-    double s5, c5;
-    SYMDYN_SINCOS(q[4], &s5, &c5);
+    const double ur5e_sincos0_x[4] = { q[1], q[2], q[3], q[4] };
+    double ur5e_sincos0_s[4], ur5e_sincos0_c[4];
+    SYMDYN_SINCOS_N(4, ur5e_sincos0_x, ur5e_sincos0_s, ur5e_sincos0_c);
+    const double s2 = ur5e_sincos0_s[0], c2 = ur5e_sincos0_c[0];
+    const double s3 = ur5e_sincos0_s[1], c3 = ur5e_sincos0_c[1];
+    const double s4 = ur5e_sincos0_s[2], c4 = ur5e_sincos0_c[2];
+    const double s5 = ur5e_sincos0_s[3], c5 = ur5e_sincos0_c[3];
     const double t0 = 0.0076211562333308811*s5;
     const double t1 = 0.0038509613581483334*s5;
     const double t3 = 0.0056619090097659915*s4;
@@ -500,14 +523,13 @@ void ur5e_C(const double *q, const double *qd, double *C)
  * 21 mul, 13 add, 0 div; calls: cos 4, sin 4; from lagrange, route cse:lagrange. */
 void ur5e_G(const double *q, double *G)
 {
-    double s2, c2;
-    SYMDYN_SINCOS(q[1], &s2, &c2);
-    double s3, c3;
-    SYMDYN_SINCOS(q[2], &s3, &c3);
-    double s4, c4;
-    SYMDYN_SINCOS(q[3], &s4, &c4);
-    double s5, c5;
-    SYMDYN_SINCOS(q[4], &s5, &c5);
+    const double ur5e_sincos0_x[4] = { q[1], q[2], q[3], q[4] };
+    double ur5e_sincos0_s[4], ur5e_sincos0_c[4];
+    SYMDYN_SINCOS_N(4, ur5e_sincos0_x, ur5e_sincos0_s, ur5e_sincos0_c);
+    const double s2 = ur5e_sincos0_s[0], c2 = ur5e_sincos0_c[0];
+    const double s3 = ur5e_sincos0_s[1], c3 = ur5e_sincos0_c[1];
+    const double s4 = ur5e_sincos0_s[2], c4 = ur5e_sincos0_c[2];
+    const double s5 = ur5e_sincos0_s[3], c5 = ur5e_sincos0_c[3];
     const double G_t0 = s2*s3;
     const double G_t1 = c2*c3;
     const double G_t2 = G_t1 - G_t0;
@@ -546,14 +568,13 @@ void ur5e_F(const double *qd, double *F)
  * 226 mul, 184 add, 0 div; calls: cos 4, sin 4; from newton_euler, route newton_euler_program. */
 void ur5e_tau(const double *q, const double *qd, const double *qdd, double *tau)
 {
-    double s2, c2;
-    SYMDYN_SINCOS(q[1], &s2, &c2);
-    double s3, c3;
-    SYMDYN_SINCOS(q[2], &s3, &c3);
-    double s4, c4;
-    SYMDYN_SINCOS(q[3], &s4, &c4);
-    double s5, c5;
-    SYMDYN_SINCOS(q[4], &s5, &c5);
+    const double ur5e_sincos0_x[4] = { q[1], q[2], q[3], q[4] };
+    double ur5e_sincos0_s[4], ur5e_sincos0_c[4];
+    SYMDYN_SINCOS_N(4, ur5e_sincos0_x, ur5e_sincos0_s, ur5e_sincos0_c);
+    const double s2 = ur5e_sincos0_s[0], c2 = ur5e_sincos0_c[0];
+    const double s3 = ur5e_sincos0_s[1], c3 = ur5e_sincos0_c[1];
+    const double s4 = ur5e_sincos0_s[2], c4 = ur5e_sincos0_c[2];
+    const double s5 = ur5e_sincos0_s[3], c5 = ur5e_sincos0_c[3];
     const double tau_t1 = 0.0072587299999999997*qdd[0];
     const double tau_t3 = 0.0066600000000000001*qdd[0];
     const double tau_t4 = qd[0]*s2;
@@ -739,14 +760,13 @@ void ur5e_tau(const double *q, const double *qd, const double *qdd, double *tau)
  * 414 mul, 321 add, 6 div; calls: cos 4, sin 4; from newton_euler M, newton_euler tau, route ldlt(M, tau at qdd=0). */
 void ur5e_qdd(const double *q, const double *qd, const double *tau, double *qdd)
 {
-    double s2, c2;
-    SYMDYN_SINCOS(q[1], &s2, &c2);
-    double s3, c3;
-    SYMDYN_SINCOS(q[2], &s3, &c3);
-    double s4, c4;
-    SYMDYN_SINCOS(q[3], &s4, &c4);
-    double s5, c5;
-    SYMDYN_SINCOS(q[4], &s5, &c5);
+    const double ur5e_sincos0_x[4] = { q[1], q[2], q[3], q[4] };
+    double ur5e_sincos0_s[4], ur5e_sincos0_c[4];
+    SYMDYN_SINCOS_N(4, ur5e_sincos0_x, ur5e_sincos0_s, ur5e_sincos0_c);
+    const double s2 = ur5e_sincos0_s[0], c2 = ur5e_sincos0_c[0];
+    const double s3 = ur5e_sincos0_s[1], c3 = ur5e_sincos0_c[1];
+    const double s4 = ur5e_sincos0_s[2], c4 = ur5e_sincos0_c[2];
+    const double s5 = ur5e_sincos0_s[3], c5 = ur5e_sincos0_c[3];
     const double t2 = -0.057172964999999999*s5;
     const double t91 = 0.057172964999999999*c5;
     const double t7 = 0.0065471905456483334*s5;
@@ -1070,18 +1090,15 @@ void ur5e_qdd(const double *q, const double *qd, const double *tau, double *qdd)
  * 69 mul, 39 add, 0 div; calls: cos 6, sin 6; from kinematics, route kinematics_program. */
 void ur5e_fk(const double *q, double *T)
 {
-    double s2, c2;
-    SYMDYN_SINCOS(q[1], &s2, &c2);
-    double s3, c3;
-    SYMDYN_SINCOS(q[2], &s3, &c3);
-    double s4, c4;
-    SYMDYN_SINCOS(q[3], &s4, &c4);
-    double s5, c5;
-    SYMDYN_SINCOS(q[4], &s5, &c5);
-    double s1, c1;
-    SYMDYN_SINCOS(q[0], &s1, &c1);
-    double s6, c6;
-    SYMDYN_SINCOS(q[5], &s6, &c6);
+    const double ur5e_sincos0_x[6] = { q[1], q[2], q[3], q[4], q[0], q[5] };
+    double ur5e_sincos0_s[6], ur5e_sincos0_c[6];
+    SYMDYN_SINCOS_N(6, ur5e_sincos0_x, ur5e_sincos0_s, ur5e_sincos0_c);
+    const double s2 = ur5e_sincos0_s[0], c2 = ur5e_sincos0_c[0];
+    const double s3 = ur5e_sincos0_s[1], c3 = ur5e_sincos0_c[1];
+    const double s4 = ur5e_sincos0_s[2], c4 = ur5e_sincos0_c[2];
+    const double s5 = ur5e_sincos0_s[3], c5 = ur5e_sincos0_c[3];
+    const double s1 = ur5e_sincos0_s[4], c1 = ur5e_sincos0_c[4];
+    const double s6 = ur5e_sincos0_s[5], c6 = ur5e_sincos0_c[5];
     const double k0 = -c1*c2;
     const double k1 = c1*s2;
     const double k2 = -c2*s1;
@@ -1240,16 +1257,14 @@ void ur5e_fk(const double *q, double *T)
  * 70 mul, 47 add, 0 div; calls: cos 5, sin 5; from kinematics, route kinematics_program. */
 void ur5e_jacobian(const double *q, double *J)
 {
-    double s2, c2;
-    SYMDYN_SINCOS(q[1], &s2, &c2);
-    double s3, c3;
-    SYMDYN_SINCOS(q[2], &s3, &c3);
-    double s4, c4;
-    SYMDYN_SINCOS(q[3], &s4, &c4);
-    double s5, c5;
-    SYMDYN_SINCOS(q[4], &s5, &c5);
-    double s1, c1;
-    SYMDYN_SINCOS(q[0], &s1, &c1);
+    const double ur5e_sincos0_x[5] = { q[1], q[2], q[3], q[4], q[0] };
+    double ur5e_sincos0_s[5], ur5e_sincos0_c[5];
+    SYMDYN_SINCOS_N(5, ur5e_sincos0_x, ur5e_sincos0_s, ur5e_sincos0_c);
+    const double s2 = ur5e_sincos0_s[0], c2 = ur5e_sincos0_c[0];
+    const double s3 = ur5e_sincos0_s[1], c3 = ur5e_sincos0_c[1];
+    const double s4 = ur5e_sincos0_s[2], c4 = ur5e_sincos0_c[2];
+    const double s5 = ur5e_sincos0_s[3], c5 = ur5e_sincos0_c[3];
+    const double s1 = ur5e_sincos0_s[4], c1 = ur5e_sincos0_c[4];
     const double k0 = -c1*c2;
     const double k1 = c1*s2;
     const double k2 = -c2*s1;
@@ -1333,16 +1348,14 @@ void ur5e_jacobian(const double *q, double *J)
  * 147 mul, 110 add, 0 div; calls: cos 5, sin 5; from kinematics, route kinematics_program_polished. */
 void ur5e_jacobian_dot_qd(const double *q, const double *qd, double *a)
 {
-    double s2, c2;
-    SYMDYN_SINCOS(q[1], &s2, &c2);
-    double s3, c3;
-    SYMDYN_SINCOS(q[2], &s3, &c3);
-    double s4, c4;
-    SYMDYN_SINCOS(q[3], &s4, &c4);
-    double s5, c5;
-    SYMDYN_SINCOS(q[4], &s5, &c5);
-    double s1, c1;
-    SYMDYN_SINCOS(q[0], &s1, &c1);
+    const double ur5e_sincos0_x[5] = { q[1], q[2], q[3], q[4], q[0] };
+    double ur5e_sincos0_s[5], ur5e_sincos0_c[5];
+    SYMDYN_SINCOS_N(5, ur5e_sincos0_x, ur5e_sincos0_s, ur5e_sincos0_c);
+    const double s2 = ur5e_sincos0_s[0], c2 = ur5e_sincos0_c[0];
+    const double s3 = ur5e_sincos0_s[1], c3 = ur5e_sincos0_c[1];
+    const double s4 = ur5e_sincos0_s[2], c4 = ur5e_sincos0_c[2];
+    const double s5 = ur5e_sincos0_s[3], c5 = ur5e_sincos0_c[3];
+    const double s1 = ur5e_sincos0_s[4], c1 = ur5e_sincos0_c[4];
     const double k0 = -c1*c2;
     const double k1 = c1*s2;
     const double k2 = -c2*s1;
@@ -1451,14 +1464,13 @@ void ur5e_jacobian_dot_qd(const double *q, const double *qd, double *a)
  * 1491 mul, 1179 add, 0 div; calls: cos 4, sin 4; from newton_euler, route forward_mode(newton_euler_program). */
 void ur5e_tau_derivatives(const double *q, const double *qd, const double *qdd, double *dtau_dq, double *dtau_dqd)
 {
-    double s2, t1124;
-    SYMDYN_SINCOS(q[1], &s2, &t1124);
-    double s3, t1125;
-    SYMDYN_SINCOS(q[2], &s3, &t1125);
-    double s4, t1126;
-    SYMDYN_SINCOS(q[3], &s4, &t1126);
-    double s5, t1127;
-    SYMDYN_SINCOS(q[4], &s5, &t1127);
+    const double ur5e_sincos0_x[4] = { q[1], q[2], q[3], q[4] };
+    double ur5e_sincos0_s[4], ur5e_sincos0_c[4];
+    SYMDYN_SINCOS_N(4, ur5e_sincos0_x, ur5e_sincos0_s, ur5e_sincos0_c);
+    const double s2 = ur5e_sincos0_s[0], t1124 = ur5e_sincos0_c[0];
+    const double s3 = ur5e_sincos0_s[1], t1125 = ur5e_sincos0_c[1];
+    const double s4 = ur5e_sincos0_s[2], t1126 = ur5e_sincos0_c[2];
+    const double s5 = ur5e_sincos0_s[3], t1127 = ur5e_sincos0_c[3];
     const double t1128 = qd[0]*s2;
     const double d_t4_1 = qd[0]*t1124;
     const double t5 = qd[0]*t1124;
@@ -2663,14 +2675,13 @@ void ur5e_tau_derivatives(const double *q, const double *qd, const double *qdd, 
  * 2287 mul, 1821 add, 6 div; calls: cos 4, sin 4; from newton_euler M, newton_euler tau, route ldlt(M, -tau_derivatives at qdd). */
 void ur5e_qdd_derivatives(const double *q, const double *qd, const double *tau, double *dqdd_dq, double *dqdd_dqd, double *Minv)
 {
-    double s2, c2;
-    SYMDYN_SINCOS(q[1], &s2, &c2);
-    double s3, c3;
-    SYMDYN_SINCOS(q[2], &s3, &c3);
-    double s4, c4;
-    SYMDYN_SINCOS(q[3], &s4, &c4);
-    double s5, c5;
-    SYMDYN_SINCOS(q[4], &s5, &c5);
+    const double ur5e_sincos0_x[4] = { q[1], q[2], q[3], q[4] };
+    double ur5e_sincos0_s[4], ur5e_sincos0_c[4];
+    SYMDYN_SINCOS_N(4, ur5e_sincos0_x, ur5e_sincos0_s, ur5e_sincos0_c);
+    const double s2 = ur5e_sincos0_s[0], c2 = ur5e_sincos0_c[0];
+    const double s3 = ur5e_sincos0_s[1], c3 = ur5e_sincos0_c[1];
+    const double s4 = ur5e_sincos0_s[2], c4 = ur5e_sincos0_c[2];
+    const double s5 = ur5e_sincos0_s[3], c5 = ur5e_sincos0_c[3];
     const double t2 = -0.057172964999999999*s5;
     const double t91 = 0.057172964999999999*c5;
     const double t7 = 0.0065471905456483334*s5;

@@ -93,7 +93,7 @@ C_RESERVED = frozenset(
     "if inline int long register restrict return short signed sizeof static struct switch "
     "typedef union unsigned void volatile while _Bool _Complex _Imaginary "
     "sin cos tan asin acos atan atan2 sinh cosh tanh exp log sqrt cbrt pow fabs floor ceil "
-    "fmin fmax sincos copysign symdyn_sincos NAN INFINITY HUGE_VAL "
+    "fmin fmax sincos copysign symdyn_sincos_n symdyn_libm_sincos_n NAN INFINITY HUGE_VAL "
     "q qd qdd tau params M C G F h".split())
 
 #: Names a Python temporary must not take (keywords, builtins used, module aliases, arguments).

@@ -194,35 +194,55 @@ def _slots(program: Program, index: Callable[[str, int], str]) -> dict:
             for k, symbol in enumerate(symbols)}
 
 
-def _statements(function: EmittedFunction, printer, names, pair_trig: bool) -> list[dict]:
-    """The assignments as template data; ``sincos`` pairs when *pair_trig*."""
-    assignments = function.program.assignments
+def _trig_partners(assignments) -> dict[int, int]:
+    """Index of each sine assignment -> index of the cosine of the same angle, and back."""
+    first: dict = {}
+    for k, (_, expr) in enumerate(assignments):
+        if isinstance(expr, (sp.sin, sp.cos)):
+            first.setdefault((expr.args[0], type(expr)), k)
     partner: dict[int, int] = {}
-    if pair_trig:
-        first: dict = {}
-        for k, (_, expr) in enumerate(assignments):
-            if isinstance(expr, (sp.sin, sp.cos)):
-                key = (expr.args[0], type(expr))
-                first.setdefault(key, k)
-        for (arg, kind), k in first.items():
-            if kind is sp.sin and (arg, sp.cos) in first:
-                partner[k] = first[arg, sp.cos]
-                partner[first[arg, sp.cos]] = k
-    done: set[int] = set()
+    for (arg, kind), k in first.items():
+        if kind is sp.sin and (arg, sp.cos) in first:
+            partner[k] = first[arg, sp.cos]
+            partner[first[arg, sp.cos]] = k
+    return partner
+
+
+def _statements(function: EmittedFunction, printer, names, pair_trig: bool,
+                prefix: str = "") -> list[dict]:
+    """The assignments as template data; with *pair_trig*, ``sincos`` blocks.
+
+    A block computes the sines and cosines of several angles in one call: each pair
+    (a sine and a cosine of one angle) moves up to just after the last assignment its
+    angle reads, and the pairs that land at one place form one block, so that a
+    function of joint angles makes one call for all of them. Only the order of the
+    printed statements changes, not the Program. A block's arrays are named with
+    *prefix*, which no temporary's name starts with.
+    """
+    assignments = function.program.assignments
+    partner = _trig_partners(assignments) if pair_trig else {}
+    position = {target: k for k, (target, _) in enumerate(assignments)}
+    blocks: dict[int, list[dict]] = {}       # statement index -> pairs printed before it
+    for k in sorted(partner):
+        target, expr = assignments[k]
+        if not isinstance(expr, sp.sin):
+            continue
+        reads = [position[s] for s in expr.args[0].free_symbols if s in position]
+        # after what the angle reads; an angle of a sine or cosine stays where it is
+        ready = (min(k, partner[k]) if any(j in partner for j in reads)
+                 else max(reads, default=-1) + 1)
+        blocks.setdefault(ready, []).append(
+            {"arg": printer.code(expr.args[0]), "sin": names[target],
+             "cos": names[assignments[partner[k]][0]]})
     statements = []
     for k, (target, expr) in enumerate(assignments):
-        if k in done:
-            continue
-        if k in partner:
-            other = partner[k]
-            done.add(other)
-            sin_k, cos_k = (k, other) if isinstance(expr, sp.sin) else (other, k)
-            statements.append({"kind": "sincos", "arg": printer.code(expr.args[0]),
-                               "sin": names[assignments[sin_k][0]],
-                               "cos": names[assignments[cos_k][0]]})
-            continue
-        statements.append({"kind": "assign", "target": names[target],
-                           "code": printer.code(expr)})
+        if k in blocks:
+            label = f"{prefix}sincos{sum(1 for j in blocks if j < k)}"
+            statements.append({"kind": "sincos", "pairs": blocks[k], "angles": f"{label}_x",
+                               "sines": f"{label}_s", "cosines": f"{label}_c"})
+        if k not in partner:
+            statements.append({"kind": "assign", "target": names[target],
+                               "code": printer.code(expr)})
     return statements
 
 
@@ -281,7 +301,7 @@ def _function_data(function: EmittedFunction, printer_class, slot, reserved, pre
     names = _local_names(function.program, reserved, prefix)
     names.update(_slots(function.program, slot))
     printer = printer_class(names)
-    statements = _statements(function, printer, names, pair_trig)
+    statements = _statements(function, printer, names, pair_trig, prefix)
     if not pair_trig:
         _mark_last_uses(function, statements, names)
     return {

@@ -6,16 +6,19 @@ applied by :mod:`symdyn.codegen.emission` before the code is counted and printed
 
 * every multiplication, addition and division weighs 1;
 * a ``sin`` or ``cos`` call weighs :data:`TRIG_CALL_WEIGHT` = 20 (the generated C
-  computes a sine and a cosine of the same angle with one call of its inline
-  ``symdyn_sincos``, so a pair weighs 40);
+  computes the sines and cosines of a function's angles together, by its inline
+  ``symdyn_sincos_n``, so a pair weighs 40);
 * every other call (``cmp``, ``select``, ``fabs``, ``sqrt`` …) weighs 1.
 
 ``benchmarks/trigcost.py`` measures what the weight stands for. On the
-development machine (2 shared cores, gcc -O3 -march=native -std=c99) a
-``symdyn_sincos`` pair took 91 times the time of one arithmetic operation of
-straight-line code (libm's ``sincos`` 105), a lone ``sin`` 62 times, and numpy's
-``np.sin`` 24 times a multiplication of the same arrays; 20 lies below all of
-these, so the model never trades a call for more arithmetic than the call costs.
+development machine (2 cores, gcc -O3 -march=native -std=c99, 2026-12-25) a lone
+``symdyn_sincos_n`` pair took 49 times the time of one arithmetic operation of
+straight-line code, a pair among four in one call 25 (the compiler computes four
+angles per instruction), libm's ``sincos`` 70, a lone ``sin`` 50, and numpy's
+``np.sin`` 18 times a multiplication of the same arrays. A pair's weight of 40 is
+above the block's 25: what the model trades is a pair for the 6 operations of the
+angle-sum formulas below, which both weights and every measurement decide the
+same way.
 
 With this model the sine and cosine of an angle sum (``s23 = sin(q2 + q3)``)
 come from the angle-sum formulas whenever the function computes those of q2

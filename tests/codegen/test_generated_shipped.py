@@ -14,9 +14,9 @@
 * **Counted = printed**: the operations of every committed C function
   are counted from the C syntax tree (pycparser; ``*`` a multiplication,
   binary ``+``/``-`` an addition, ``/`` a division, unary minus free, ``?:`` a
-  select, relational operators a compare, ``SYMDYN_SINCOS`` one sine and one
-  cosine (the file's static ``symdyn_sincos`` is that call's body, not a function of
-  the report), other calls by name), independently of ``symdyn.program.opcount``, and
+  select, relational operators a compare, ``SYMDYN_SINCOS_N(n, ...)`` n sines and n
+  cosines (the file's static ``symdyn_sincos_n`` is that call's body, not a function
+  of the report), other calls by name), independently of ``symdyn.program.opcount``, and
   compared with the counts ``report.json`` gives for that function.
 """
 
@@ -246,17 +246,18 @@ def _c_function_counts(path: Path) -> dict[str, Counter]:
 
         def visit_FuncCall(self, node):
             name = node.name.name
-            if name == "SYMDYN_SINCOS":
-                self.counts["sin"] += 1
-                self.counts["cos"] += 1
+            if name == "SYMDYN_SINCOS_N":
+                pairs = int(node.args.exprs[0].value)
+                self.counts["sin"] += pairs
+                self.counts["cos"] += pairs
             else:
                 self.counts[name] += 1
             self.generic_visit(node)
 
     result = {}
     for item in c_parser.CParser().parse(text).ext:
-        # the file's own static helper (symdyn_sincos) is what SYMDYN_SINCOS counts as a
-        # sine and a cosine, not a function of the report
+        # the file's own static helpers (symdyn_sincos_n and its C library fallback) are
+        # what SYMDYN_SINCOS_N counts as sines and cosines, not functions of the report
         if isinstance(item, c_ast.FuncDef) and "static" not in item.decl.storage:
             visitor = Visitor()
             visitor.visit(item.body)
@@ -301,13 +302,17 @@ def _angles(path: Path) -> dict[str, list[frozenset]]:
     for item in c_parser.CParser().parse(text).ext:
         if not isinstance(item, c_ast.FuncDef) or "static" in item.decl.storage:
             continue
-        sums, angles = {}, []
+        sums, lists, angles = {}, {}, []
         for statement in item.body.block_items or ():
             if isinstance(statement, c_ast.Decl) and isinstance(statement.init, c_ast.BinaryOp) \
                     and statement.init.op in "+-":
                 sums[statement.name] = slots(statement.init, sums)
-            if isinstance(statement, c_ast.FuncCall) and statement.name.name == "SYMDYN_SINCOS":
-                angles.append(slots(statement.args.exprs[0], sums))
+            if isinstance(statement, c_ast.Decl) and isinstance(statement.init, c_ast.InitList):
+                lists[statement.name] = statement.init.exprs
+            if isinstance(statement, c_ast.FuncCall) and statement.name.name == "SYMDYN_SINCOS_N":
+                block = lists[statement.args.exprs[1].name]
+                assert int(statement.args.exprs[0].value) == len(block)
+                angles.extend(slots(angle, sums) for angle in block)
         result[item.decl.name] = angles
     return result
 

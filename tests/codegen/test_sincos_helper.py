@@ -1,7 +1,8 @@
-"""The sine and cosine the generated C computes (``symdyn_sincos``, templates/c/symdyn_sincos.inc).
+"""The sines and cosines the generated C computes (``symdyn_sincos_n``,
+templates/c/symdyn_sincos.inc).
 
-Every generated C function takes its joint sines and cosines from this inline helper
-unless compiled with ``-DSYMDYN_LIBM_SINCOS``. Its claim, in the comment above it in
+Every generated C function takes its joint sines and cosines from this inline helper,
+several angles per call, unless compiled with ``-DSYMDYN_LIBM_SINCOS``. Its claim, in the comment above it in
 every generated file: within 1 ulp of the exact values, and the C library's own
 result for |x| > 1e5, |x| < 2^-26, infinities and NaN. The oracles are mpmath at 60
 digits (every point near a multiple of pi/2 and a random sample) and the x87
@@ -29,11 +30,16 @@ HARNESS = """
 #define _GNU_SOURCE 1
 #include <math.h>
 {helper}
-void many(long n, const double *x, double *s, double *c)
+void many(long n, int width, const double *x, double *s, double *c)
 {{
-    for (long i = 0; i < n; i++) symdyn_sincos(x[i], s + i, c + i);
+    for (long i = 0; i < n; i += width)
+        symdyn_sincos_n(n - i < width ? (int)(n - i) : width, x + i, s + i, c + i);
 }}
 """
+
+#: Angles per call in the accuracy tests: a 7-joint arm's block (a vector of four, then
+#: the rest, with gcc -O3 -march=native).
+WIDTH = 7
 
 FLAGS = {"runtime": ["-std=c99", "-O3"], "native": ["-std=c99", "-O3", "-march=native"]}
 
@@ -50,12 +56,12 @@ def helper(request, tmp_path_factory):
                     "-shared", str(source), "-o", str(library), "-lm"], check=True)
     lib = ctypes.CDLL(str(library))
     pointer = ctypes.POINTER(ctypes.c_double)
-    lib.many.argtypes = [ctypes.c_long, pointer, pointer, pointer]
+    lib.many.argtypes = [ctypes.c_long, ctypes.c_int, pointer, pointer, pointer]
 
-    def run(x):
+    def run(x, width=WIDTH):
         x = np.ascontiguousarray(x, dtype=np.float64)
         s, c = np.empty_like(x), np.empty_like(x)
-        lib.many(x.size, *(a.ctypes.data_as(pointer) for a in (x, s, c)))
+        lib.many(x.size, width, *(a.ctypes.data_as(pointer) for a in (x, s, c)))
         return s, c
     return run
 
@@ -125,6 +131,23 @@ def test_gives_way_to_the_c_library_outside_its_range(helper):
     np.testing.assert_array_equal(s, np.sin(x))
     np.testing.assert_array_equal(c, np.cos(x))
     assert np.signbit(s[1]) and not np.signbit(s[0])          # sin(-0) = -0
+
+
+def test_every_block_width_gives_the_same_values_lane_by_lane(helper):
+    """A call takes 1 to n angles; ones outside the range sit among ordinary ones. Each
+    lane's result is the one it gets alone (the vector loop and its remainder agree,
+    and the C library's values land only in their own lanes)."""
+    rng = np.random.default_rng(3)
+    x = rng.uniform(-4, 4, 97)
+    x[[3, 10, 11, 40, 77]] = [0.0, -0.0, 1e22, np.nan, -np.inf]
+    alone_s, alone_c = helper(x, width=1)
+    for width in range(1, 12):
+        s, c = helper(x, width=width)
+        np.testing.assert_array_equal(s, alone_s)
+        np.testing.assert_array_equal(c, alone_c)
+    special = np.isin(np.arange(x.size), [3, 10, 11, 40, 77])
+    np.testing.assert_array_equal(alone_s[special], np.sin(x[special]))
+    np.testing.assert_array_equal(alone_c[special], np.cos(x[special]))
 
 
 def test_the_edges_of_its_range_agree_with_the_exact_values(helper):

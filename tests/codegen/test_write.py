@@ -509,8 +509,11 @@ def test_casadi_functions_jacobians_and_codegen(workdir, tmp_path, monkeypatch):
 def test_c_computes_each_joint_sine_and_cosine_once_and_skips_unused_joints(workdir):
     source = (artifacts(workdir, "puma560")["dir"] / "puma560.c").read_text()
     body = source[source.index("void puma560_tau("):source.index("void puma560_qdd(")]
-    assert body.count("SYMDYN_SINCOS(") == 5                # q2..q6; q1 does not appear
-    assert "q[0]" not in body.split("SYMDYN_SINCOS")[1].split(";")[0]
+    blocks = re.findall(r"SYMDYN_SINCOS_N\((\d+), (\w+),", body)
+    angles = [angle.strip() for _, array in blocks for angle in
+              re.search(rf"{array}\[\d+\] = \{{(.*)\}};", body).group(1).split(",")]
+    assert sum(int(n) for n, _ in blocks) == len(angles)
+    assert sorted(angles) == [f"q[{k}]" for k in range(1, 6)]    # q1 does not appear
     assert not re.search(r"\b(sin|cos)\(", body)
     assert "pow(" not in source
 
