@@ -57,7 +57,7 @@ sys.path.insert(0, str(ROOT / "tests"))          # the oracle adapters (tests/or
 sys.path.insert(0, str(ROOT))
 
 import symdyn  # noqa: E402
-from symdyn.codegen.render import template_root  # noqa: E402
+from symdyn.codegen.render import sincos_helper_source  # noqa: E402
 from symdyn.codegen.write import generate  # noqa: E402
 
 HARNESS_SOURCE = Path(__file__).resolve().parent / "pinocchio_harness.cpp"
@@ -185,7 +185,7 @@ def parse_times(text: str) -> dict[str, float]:
 def compile_c(code_dir: Path, name: str, work: Path) -> Path:
     """Compile the harness against the generated C; return the binary."""
     harness = work / "harness.c"
-    helper = (template_root() / "c" / "symdyn_sincos.inc").read_text(encoding="utf-8")
+    helper = sincos_helper_source()
     harness.write_text(HARNESS.replace("ROBOT_N", f"{name.upper()}_N").replace("ROBOT", name)
                        .replace("SYMDYN_SINCOS_HELPER", helper))
     binary = work / "harness"

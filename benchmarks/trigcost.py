@@ -47,7 +47,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from symdyn.codegen.render import template_root  # noqa: E402
+from symdyn.codegen.render import sincos_helper_source  # noqa: E402
 from symdyn.program.cost import TRIG_CALL_WEIGHT  # noqa: E402
 
 CFLAGS = ["-O3", "-march=native", "-std=c99"]
@@ -116,7 +116,7 @@ def c_times() -> dict[str, float]:
     """ns per op / call, measured by the C kernels above."""
     with tempfile.TemporaryDirectory(prefix="symdyn-trig-") as tmp:
         source = Path(tmp) / "trig.c"
-        helper = (template_root() / "c" / "symdyn_sincos.inc").read_text(encoding="utf-8")
+        helper = sincos_helper_source()
         source.write_text(KERNELS.replace("SYMDYN_SINCOS_HELPER", helper))
         binary = Path(tmp) / "trig"
         subprocess.run(["gcc", *CFLAGS, str(source), "-o", str(binary), "-lm"], check=True)

@@ -30,8 +30,8 @@ import jinja2
 
 from symdyn.errors import CodegenError
 
-__all__ = ["template_root", "environment", "render", "c_comment_lines", "py_comment_lines",
-           "one_line"]
+__all__ = ["template_root", "sincos_helper_source", "environment", "render",
+           "c_comment_lines", "py_comment_lines", "one_line"]
 
 
 def template_root() -> Traversable:
@@ -57,6 +57,19 @@ def template_root() -> Traversable:
     raise CodegenError("the code templates are missing: neither symdyn/templates in the "
                        "installed package nor templates/ in a source checkout was found; "
                        "reinstall symdyn")
+
+
+def sincos_helper_source() -> str:
+    """The C source of ``symdyn_sincos_n``, the inline sine-cosine helper every
+    generated C file includes (``c/symdyn_sincos.inc``), for harnesses that call it
+    alone.
+
+    Examples
+    --------
+    >>> "symdyn_sincos_n(int n" in sincos_helper_source()
+    True
+    """
+    return (template_root() / "c" / "symdyn_sincos.inc").read_text(encoding="utf-8")
 
 
 def _clean(line: str) -> str:

@@ -22,7 +22,7 @@ import mpmath
 import numpy as np
 import pytest
 
-from symdyn.codegen.render import template_root
+from symdyn.codegen.render import sincos_helper_source
 
 pytestmark = pytest.mark.skipif(shutil.which("gcc") is None, reason="needs gcc")
 
@@ -48,7 +48,7 @@ FLAGS = {"runtime": ["-std=c99", "-O3"], "native": ["-std=c99", "-O3", "-march=n
 def helper(request, tmp_path_factory):
     """``helper(x) -> (sin x, cos x)`` by the compiled symdyn_sincos."""
     directory = tmp_path_factory.mktemp(f"sincos_{request.param}")
-    text = (template_root() / "c" / "symdyn_sincos.inc").read_text(encoding="utf-8")
+    text = sincos_helper_source()
     source = directory / "harness.c"
     source.write_text(HARNESS.format(helper=text), encoding="utf-8")
     library = directory / "harness.so"
@@ -168,7 +168,7 @@ def test_its_coefficients_are_the_fits_of_tools_sincos_coefficients():
     spec = importlib.util.spec_from_file_location("_sincos_coefficients", path)
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
-    text = (template_root() / "c" / "symdyn_sincos.inc").read_text(encoding="utf-8")
+    text = sincos_helper_source()
     for values, error in module.coefficients().values():
         assert error < 1e-16
         for value in values:
