@@ -234,10 +234,11 @@ def _statements(function: EmittedFunction, printer, names, pair_trig: bool,
         blocks.setdefault(ready, []).append(
             {"arg": printer.code(expr.args[0]), "sin": names[target],
              "cos": names[assignments[partner[k]][0]]})
+    labels = {k: f"{prefix}sincos{number}" for number, k in enumerate(sorted(blocks))}
     statements = []
     for k, (target, expr) in enumerate(assignments):
         if k in blocks:
-            label = f"{prefix}sincos{sum(1 for j in blocks if j < k)}"
+            label = labels[k]
             statements.append({"kind": "sincos", "pairs": blocks[k], "angles": f"{label}_x",
                                "sines": f"{label}_s", "cosines": f"{label}_c"})
         if k not in partner:
